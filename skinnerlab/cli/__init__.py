@@ -1,0 +1,11 @@
+"""The ``skinnerlab`` command line: thin typer commands over the library."""
+
+from skinnerlab.cli import predictor as _predictor  # noqa: F401  (registers its commands)
+from skinnerlab.cli.app import app
+
+__all__ = ["app", "main"]
+
+
+def main() -> None:
+    """Entry point of the ``skinnerlab`` console script."""
+    app()

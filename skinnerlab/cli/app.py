@@ -1,0 +1,66 @@
+"""The root ``skinnerlab`` command and how it reports errors.
+
+Commands stay thin: they parse arguments, call the library and print. A
+:class:`~skinnerlab.errors.SkinnerlabError` becomes ``error: ...`` on stderr and its exit code,
+never a traceback.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from collections.abc import Callable
+from typing import Annotated, ParamSpec, TypeVar
+
+import typer
+
+from skinnerlab import __version__
+from skinnerlab.errors import SkinnerlabError
+
+__all__ = ["app", "fail", "reports_errors"]
+
+P = ParamSpec("P")
+R = TypeVar("R")
+
+app = typer.Typer(
+    name="skinnerlab",
+    help="Operant conditioning in silico: Skinner boxes, staged training protocols and the skinnerbot.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def fail(message: str, code: int = 1) -> typer.Exit:
+    """Print ``message`` on stderr and return the ``typer.Exit`` to raise."""
+    print(message, file=sys.stderr)
+    return typer.Exit(code)
+
+
+def reports_errors(command: Callable[P, R]) -> Callable[P, R]:
+    """Turn a SkinnerlabError raised by ``command`` into a message on stderr and an exit code."""
+
+    @functools.wraps(command)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+        try:
+            return command(*args, **kwargs)
+        except SkinnerlabError as error:
+            raise fail(f"error: {error}", error.exit_code) from None
+
+    return wrapper
+
+
+def _show_version(value: bool) -> None:
+    if value:
+        print(f"skinnerlab {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_show_version, is_eager=True, help="Print the version and exit."),
+    ] = False,
+) -> None:
+    """Operant conditioning in silico: Skinner boxes, staged training protocols and the skinnerbot."""

@@ -1,0 +1,60 @@
+"""The one error hierarchy of skinnerlab.
+
+Every error a user can cause (a bad predictor, a malformed protocol, a damaged trace, a wrong
+command-line value) is a :class:`SkinnerlabError`. The command line turns it into a message on
+stderr and a non-zero exit code, never a traceback (as ``gymnasium/error.py`` does for its users).
+"""
+
+from __future__ import annotations
+
+from difflib import get_close_matches
+from typing import Iterable
+
+__all__ = [
+    "PredictorSyntaxError",
+    "SkinnerlabError",
+    "did_you_mean",
+]
+
+
+class SkinnerlabError(Exception):
+    """Root of every error skinnerlab raises on purpose; ``exit_code`` is what the CLI exits with."""
+
+    exit_code: int = 1
+
+
+class PredictorSyntaxError(SkinnerlabError, ValueError):
+    """A predictor (or predicate, term, conjunction) that does not parse.
+
+    ``line`` and ``column`` are 1-based and point at the fault; ``message`` says in words what
+    was expected there. ``str()`` gives the position, the message, the text and a caret.
+    """
+
+    def __init__(self, message: str, text: str, line: int, column: int) -> None:
+        self.message = message
+        self.text = text
+        self.line = line
+        self.column = column
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        return f"{self.line}:{self.column}: {self.message}\n{self.context()}"
+
+    def context(self) -> str:
+        """The offending line of the text with a caret under the fault."""
+        lines = self.text.splitlines() or [""]
+        source = lines[min(self.line, len(lines)) - 1]
+        return f"  {source}\n  {' ' * (self.column - 1)}^"
+
+    def __reduce__(self):  # keep the exception picklable for worker processes
+        return (type(self), (self.message, self.text, self.line, self.column))
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str:
+    """A ``"; did you mean 'x'?"`` suffix for a misspelt ``name``, or ``""`` when nothing is close."""
+    choices = sorted(set(candidates))
+    matches = get_close_matches(name, choices, n=1, cutoff=0.6)
+    if not matches:
+        folded = {c.lower(): c for c in choices}
+        matches = [folded[name.lower()]] if name.lower() in folded else []
+    return f"; did you mean '{matches[0]}'?" if matches else ""

@@ -1,0 +1,78 @@
+"""Predicates: the ground atoms the skinnerbot perceives, does and predicts (§2.2).
+
+A predicate is a name and one argument, which may itself be a predicate: ``AT(sw1-loc)``,
+``NOT(reinforced)``, ``CAN(PRESS(switch1))``. Predicates are interned: building the same
+predicate twice gives the same object, so equality is identity and hashing is free. They are
+dictionary keys in the learner's per-step loop, which makes that matter. Their hash is derived
+from their text, not their address, so set and dict orders are the same in every run.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+from zlib import crc32
+
+__all__ = ["Predicate"]
+
+
+class Predicate:
+    """An immutable, interned predicate ``NAME(argument)``."""
+
+    __slots__ = ("__weakref__", "_hash", "_text", "argument", "name")
+
+    _interned: ClassVar[dict[tuple[str, str | Predicate], Predicate]] = {}
+
+    name: str
+    argument: str | Predicate
+
+    def __new__(cls, name: str, argument: str | Predicate) -> Predicate:
+        key = (name, argument)
+        existing = cls._interned.get(key)
+        if existing is not None:
+            return existing
+        if not isinstance(name, str) or not name:
+            raise TypeError(f"a predicate name must be a non-empty string, not {name!r}")
+        if not isinstance(argument, (str, Predicate)) or argument == "":
+            raise TypeError(f"a predicate argument must be a name or a predicate, not {argument!r}")
+        self = object.__new__(cls)
+        text = f"{name}({argument})"
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "argument", argument)
+        object.__setattr__(self, "_text", text)
+        object.__setattr__(self, "_hash", crc32(text.encode()))
+        cls._interned[key] = self
+        return self
+
+    def __setattr__(self, key: str, value: object) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable")
+
+    def __delattr__(self, key: str) -> None:
+        raise AttributeError(f"{type(self).__name__} is immutable")
+
+    # Interning makes identity the equality; the default object __eq__ is exactly that.
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __reduce__(self) -> tuple[type[Predicate], tuple[str, str | Predicate]]:
+        return (Predicate, (self.name, self.argument))
+
+    def __copy__(self) -> Predicate:
+        return self
+
+    def __deepcopy__(self, memo: dict) -> Predicate:
+        return self
+
+    def __str__(self) -> str:
+        return self._text
+
+    def __repr__(self) -> str:
+        return f"Predicate({self._text!r})"
+
+    def __lt__(self, other: Predicate) -> bool:
+        return self._text < other._text
+
+    @property
+    def innermost(self) -> str:
+        """The name at the bottom of a nested predicate: ``bar`` for ``CAN(PRESS(bar))``."""
+        argument = self.argument
+        return argument.innermost if isinstance(argument, Predicate) else argument
