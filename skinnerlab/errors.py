@@ -8,11 +8,15 @@ stderr and a non-zero exit code, never a traceback (as ``gymnasium/error.py`` do
 from __future__ import annotations
 
 from difflib import get_close_matches
-from typing import Iterable
+from collections.abc import Iterable
+from typing import NamedTuple
 
 __all__ = [
     "PredictorSyntaxError",
+    "Problem",
+    "ProtocolError",
     "SkinnerlabError",
+    "TraceError",
     "did_you_mean",
 ]
 
@@ -48,6 +52,39 @@ class PredictorSyntaxError(SkinnerlabError, ValueError):
 
     def __reduce__(self):  # keep the exception picklable for worker processes
         return (type(self), (self.message, self.text, self.line, self.column))
+
+
+class Problem(NamedTuple):
+    """One located fault in a file: ``FILE:LINE:COL: message`` (line and column 1-based)."""
+
+    file: str
+    line: int
+    column: int
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}: {self.message}"
+
+
+class ProtocolError(SkinnerlabError):
+    """A protocol file that is not valid YAML, does not fit the schema or fails its checks.
+
+    Holds every problem found (not just the first), each located in the file.
+    """
+
+    def __init__(self, problems: Iterable[Problem]) -> None:
+        self.problems = list(problems)
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        return "\n".join(map(str, self.problems))
+
+    def __reduce__(self):
+        return (type(self), (self.problems,))
+
+
+class TraceError(SkinnerlabError):
+    """A trace file that cannot be read: not an MCAP file, not a skinnerlab trace, or damaged."""
 
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str:
