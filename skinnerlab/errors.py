@@ -7,8 +7,8 @@ stderr and a non-zero exit code, never a traceback (as ``gymnasium/error.py`` do
 
 from __future__ import annotations
 
-from difflib import get_close_matches
 from collections.abc import Iterable
+from difflib import get_close_matches
 from typing import NamedTuple
 
 __all__ = [
@@ -55,7 +55,10 @@ class PredictorSyntaxError(SkinnerlabError, ValueError):
 
 
 class Problem(NamedTuple):
-    """One located fault in a file: ``FILE:LINE:COL: message`` (line and column 1-based)."""
+    """One located fault in a file: ``FILE:LINE:COL: message`` (line and column 1-based).
+
+    ``line`` 0 means the fault has no line: a ``--set`` value, or a file that cannot be read.
+    """
 
     file: str
     line: int
@@ -63,6 +66,8 @@ class Problem(NamedTuple):
     message: str
 
     def __str__(self) -> str:
+        if self.line <= 0:  # not in a file: a command-line value, or the file as a whole
+            return f"{self.file}: {self.message}"
         return f"{self.file}:{self.line}:{self.column}: {self.message}"
 
 

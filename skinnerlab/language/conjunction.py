@@ -85,5 +85,3 @@ class Conjunction:
     def with_term(self, term: Term) -> Conjunction:
         """This conjunction extended by ``term`` (the incremental search of §2.3)."""
         return Conjunction((*self.terms, term))
-
-

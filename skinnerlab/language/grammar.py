@@ -27,12 +27,15 @@ _TAGS = {tag.value: tag for tag in TemporalTag}
 _START = ("predictor", "conjunction", "term", "predicate")
 
 
-class _Fault(Exception):
+class _TextFaultError(Exception):
     """Raised inside the transformer; carries the token the fault is at."""
 
-    def __init__(self, message: str, line: int, column: int) -> None:
+    def __init__(self, message: str, line: int, column: int, colon_before: int | None = None) -> None:
         super().__init__(message)
         self.message, self.line, self.column = message, line, column
+        # A tag's fault points at its ':', which may be separated from the tag by whitespace:
+        # the offset of the tag name, from which _parse finds the ':' in the text.
+        self.colon_before = colon_before
 
 
 @v_args(inline=True)
@@ -45,7 +48,7 @@ class _ToValues(Transformer):
     def identifier(self, _hash, number: Token) -> int:
         text = number.value
         if not text.isdigit():
-            raise _Fault(
+            raise _TextFaultError(
                 f"a predictor's identifier is a whole number, not '{text}'", number.line, number.column
             )
         return int(text)
@@ -53,11 +56,11 @@ class _ToValues(Transformer):
     def consequent(self, located, tag) -> Predicate:
         predicate, _line, _column = located
         if tag is not None:
-            raise _Fault(
-                f"the consequent '{predicate}' takes no temporal tag: it is the reinforcer "
-                "predicted for the next step",
+            raise _TextFaultError(
+                f"the consequent '{predicate}' takes no temporal tag: it is the reinforcer predicted for the next step",
                 tag[1],
                 tag[2],
+                tag[3],
             )
         return predicate
 
@@ -65,7 +68,7 @@ class _ToValues(Transformer):
         seen: set[Term] = set()
         for term, line, column in located_terms:
             if term in seen:
-                raise _Fault(f"term '{term}' appears twice in the conjunction", line, column)
+                raise _TextFaultError(f"term '{term}' appears twice in the conjunction", line, column)
             seen.add(term)
         return Conjunction(term for term, _line, _column in located_terms)
 
@@ -73,18 +76,19 @@ class _ToValues(Transformer):
         predicate, line, column = located
         return Term(predicate, TemporalTag.NOW if tag is None else tag[0]), line, column
 
-    def tag(self, name: Token) -> tuple[TemporalTag, int, int]:
+    def tag(self, name: Token) -> tuple[TemporalTag, int, int, int]:
         tag = _TAGS.get(name.value)
         column = name.column - 1  # point at the ':'
         if tag is None:
             hint = did_you_mean(name.value, _TAGS)
             hint = hint.replace("'", "':", 1) if hint else ""
-            raise _Fault(
+            raise _TextFaultError(
                 f"unknown temporal tag ':{name.value}'; expected one of {TemporalTag.names()}{hint}",
                 name.line,
                 column,
+                name.start_pos,
             )
-        return tag, name.line, column
+        return tag, name.line, column, name.start_pos
 
     def predicate(self, name: Token, argument) -> tuple[Predicate, int, int]:
         value = argument[0] if isinstance(argument, tuple) else argument.value
@@ -93,7 +97,7 @@ class _ToValues(Transformer):
     def rate(self, number: Token) -> float:
         value = float(number.value)
         if not 0.0 <= value <= 1.0:
-            raise _Fault(f"reward rate {number.value} is outside 0..1", number.line, number.column)
+            raise _TextFaultError(f"reward rate {number.value} is outside 0..1", number.line, number.column)
         return value
 
 
@@ -114,8 +118,13 @@ def _parse(text: str, start: str) -> Any:
         raise TypeError(f"expected the text of a {start}, not {type(text).__name__}")
     try:
         return _parser().parse(text, start=start)
-    except _Fault as fault:
-        raise PredictorSyntaxError(fault.message, text, fault.line, fault.column) from None
+    except _TextFaultError as fault:
+        line, column = fault.line, fault.column
+        if fault.colon_before is not None:
+            colon = text.rfind(":", 0, fault.colon_before)
+            line = text.count("\n", 0, colon) + 1
+            column = colon - text.rfind("\n", 0, colon)
+        raise PredictorSyntaxError(fault.message, text, line, column) from None
     except UnexpectedInput as error:
         _reword(error, text, start)
 
@@ -191,7 +200,7 @@ def _accepted_after(prefix: str, start: str) -> set[str]:
         interactive = _parser().parse_interactive(prefix, start=start)
         interactive.exhaust_lexer()
         return set(interactive.accepts())
-    except (UnexpectedInput, _Fault):
+    except (UnexpectedInput, _TextFaultError):
         return set()
 
 
@@ -215,8 +224,9 @@ def _expected_words(expected: set[str]) -> str:
 
 def _message(error: UnexpectedInput, text: str, start: str) -> str:
     if isinstance(error, UnexpectedToken):
-        expected = set(error.accepts or error.expected)
         position = error.token.start_pos if error.token.type != "$END" else len(text)
+        # lark leaves both sets empty when the fault is found after a reduction; ask again
+        expected = set(error.accepts or error.expected) or _accepted_after(text[:position], start)
     else:
         position = error.pos_in_stream
         expected = _accepted_after(text[:position], start)
@@ -270,5 +280,3 @@ def _reword(error: UnexpectedInput, text: str, start: str) -> NoReturn:
     if line is None or line < 1:
         line, column = 1, 1
     raise PredictorSyntaxError(message, text, line, column) from None
-
-

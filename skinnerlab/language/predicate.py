@@ -9,10 +9,16 @@ from their text, not their address, so set and dict orders are the same in every
 
 from __future__ import annotations
 
+import re
 from typing import ClassVar
 from zlib import crc32
 
-__all__ = ["Predicate"]
+__all__ = ["NAME", "Predicate"]
+
+#: A predicate's name, or a plain argument: letters, digits, underscores, inner hyphens (``sw1-loc``).
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*")
+#: An argument may also be a trial variable (``$sample``) or the wildcard ``*`` in protocol patterns.
+_ARGUMENT = re.compile(r"\$?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*|\*")
 
 
 class Predicate:
@@ -30,10 +36,14 @@ class Predicate:
         existing = cls._interned.get(key)
         if existing is not None:
             return existing
-        if not isinstance(name, str) or not name:
-            raise TypeError(f"a predicate name must be a non-empty string, not {name!r}")
-        if not isinstance(argument, (str, Predicate)) or argument == "":
-            raise TypeError(f"a predicate argument must be a name or a predicate, not {argument!r}")
+        if not isinstance(name, str):
+            raise TypeError(f"a predicate name is a string, not {name!r}")
+        if not isinstance(argument, (str, Predicate)):
+            raise TypeError(f"a predicate argument is a name or a predicate, not {argument!r}")
+        if not NAME.fullmatch(name):
+            raise ValueError(f"a predicate name is letters, digits, '_' and inner '-', not {name!r}")
+        if isinstance(argument, str) and not _ARGUMENT.fullmatch(argument):
+            raise ValueError(f"a predicate argument is a name or a predicate, not {argument!r}")
         self = object.__new__(cls)
         text = f"{name}({argument})"
         object.__setattr__(self, "name", name)

@@ -51,6 +51,13 @@ class Predictor:
     def __str__(self) -> str:
         return self.text()
 
+    def __hash__(self) -> int:
+        # Not the dataclass hash: before Python 3.12 hash(None) is an address, which differs
+        # between runs; -1 cannot be a rate or an identifier, so it stands in for None.
+        rate = -1.0 if self.reward_rate is None else self.reward_rate
+        identifier = -1 if self.identifier is None else self.identifier
+        return hash((self.consequent, self.antecedent, rate, identifier))
+
     @property
     def rule(self) -> Predictor:
         """The predictor without its identifier and reward rate: what it says, not who it is."""

@@ -7,7 +7,7 @@ when no tag is written, and printed without it.
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 from typing import ClassVar
 from zlib import crc32
 
@@ -16,7 +16,7 @@ from skinnerlab.language.predicate import Predicate
 __all__ = ["TemporalTag", "Term"]
 
 
-class TemporalTag(str, Enum):
+class TemporalTag(StrEnum):
     """The four temporal tags of Table 2."""
 
     FUT = "fut"

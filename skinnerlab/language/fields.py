@@ -1,0 +1,92 @@
+"""Pydantic field types for the language's values, so models hold parsed values, not strings.
+
+Each type accepts the text form (as written in a YAML protocol), parses it, serialises back to the
+canonical text and appears in the JSON Schema as a string. A parse error becomes a pydantic error
+of type ``predictor_syntax`` whose context carries the ``line`` and ``column`` *inside the text*,
+so the protocol loader can point at the fault within the YAML scalar.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Annotated, Any
+
+from pydantic import PlainSerializer, PlainValidator, WithJsonSchema
+from pydantic_core import PydanticCustomError
+
+from skinnerlab.errors import PredictorSyntaxError
+from skinnerlab.language.expression import Assign, Condition, Duration, Generator
+from skinnerlab.language.expression_grammar import (
+    parse_condition,
+    parse_duration,
+    parse_effect,
+    parse_generator,
+    parse_pattern,
+)
+from skinnerlab.language.grammar import parse_predicate, parse_predictor
+from skinnerlab.language.predicate import Predicate
+from skinnerlab.language.predictor import Predictor
+
+__all__ = [
+    "ConditionField",
+    "DurationField",
+    "EffectField",
+    "GeneratorField",
+    "PatternField",
+    "PredicateField",
+    "PredictorField",
+]
+
+SYNTAX_ERROR_TYPE = "predictor_syntax"
+
+
+def _parsed_by(parse: Callable[[str], Any], what: str, numbers: bool = False) -> PlainValidator:
+    def validate(value: object) -> Any:
+        if numbers and isinstance(value, int) and not isinstance(value, bool):
+            value = str(value)
+        if not isinstance(value, str):
+            if type(value).__module__.startswith("skinnerlab.language"):
+                return value  # already a parsed value, from a model built in Python
+            raise PydanticCustomError(
+                "expression_type",
+                "expected {what} written as text, found {found}",
+                {"what": what, "found": type(value).__name__},
+            )
+        try:
+            return parse(value)
+        except PredictorSyntaxError as error:
+            raise PydanticCustomError(
+                SYNTAX_ERROR_TYPE,
+                "{message}",
+                {"message": error.message, "line": error.line, "column": error.column},
+            ) from None
+
+    return PlainValidator(validate)
+
+
+def _field(parse: Callable[[str], Any], what: str, example: str, numbers: bool = False) -> tuple:
+    return (
+        _parsed_by(parse, what, numbers),
+        PlainSerializer(str, return_type=str),
+        WithJsonSchema(
+            {"type": ["string", "integer"] if numbers else "string", "description": f"{what}, e.g. {example}"}
+        ),
+    )
+
+
+PredictorField = Annotated[
+    Predictor, *_field(parse_predictor, "a predictor", "'RECEIVE(water) <- HEAR(pump) & GOTO(dispenser)'")
+]
+PredicateField = Annotated[Predicate, *_field(parse_predicate, "a predicate", "'SEE(light)'")]
+PatternField = Annotated[Predicate, *_field(parse_pattern, "a predicate", "'PRESS($sample)' or 'GOTO(*)'")]
+ConditionField = Annotated[
+    Condition, *_field(parse_condition, "a condition", "'AT(sw1-loc) & switch1 = extended' or 'always'")
+]
+EffectField = Annotated[Assign, *_field(parse_effect, "an effect", "'light := on'")]
+DurationField = Annotated[
+    Duration, *_field(parse_duration, "a duration in steps", "6 or 'uniform(9, 15)'", numbers=True)
+]
+GeneratorField = Annotated[
+    Generator,
+    *_field(parse_generator, "a value rule", "'alternate(switch1, switch2)' or 'uniform(2, 5)'", numbers=True),
+]
