@@ -78,3 +78,17 @@ def test_installed_wheel_finds_its_grammar(wheel: Path, tmp_path: Path) -> None:
     assert Path(module).resolve().is_relative_to(site.resolve()), "imported the repository, not the wheel"
     assert Path(grammar).resolve() == (site / "skinnerlab" / "grammars" / "predictor.lark").resolve()
     assert Path(grammar).is_file()
+
+
+def test_every_package_directory_is_listed_in_pyproject() -> None:
+    """pyproject lists packages by hand (for the grammars/schemas mapping); none may be forgotten."""
+    import tomllib
+
+    repo = Path(__file__).resolve().parents[1]
+    listed = set(tomllib.loads((repo / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {
+        ".".join(init.parent.relative_to(repo).parts)
+        for init in (repo / "skinnerlab").rglob("__init__.py")
+        if "__pycache__" not in init.parts
+    }
+    assert found <= listed, f"add these to [tool.setuptools] packages in pyproject.toml: {sorted(found - listed)}"

@@ -1,6 +1,7 @@
 """The ``skinnerlab`` command line: thin typer commands over the library."""
 
 from skinnerlab.cli import predictor as _predictor  # noqa: F401  (registers its commands)
+from skinnerlab.cli import protocol as _protocol  # noqa: F401
 from skinnerlab.cli.app import app
 
 __all__ = ["app", "main"]

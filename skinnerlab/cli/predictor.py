@@ -48,9 +48,7 @@ def fmt(
     ascii: Annotated[bool, typer.Option("--ascii", help="Print the arrow as '<-' instead of '←'.")] = False,
 ) -> None:
     """Print each predictor in canonical form; exit 1 if any does not parse."""
-    sources = (
-        [(f"argument {index}", text) for index, text in enumerate(texts, start=1)] if texts else _stdin_lines()
-    )
+    sources = [(f"argument {index}", text) for index, text in enumerate(texts, start=1)] if texts else _stdin_lines()
     failures = 0
     for source, text in sources:
         try:

@@ -1,0 +1,161 @@
+"""The subjects' parameters: validated data with the paper's defaults.
+
+A protocol names its subject and may override any parameter; ``--set subject.key=value`` on the
+command line overrides it again. Every choice the paper leaves open is a named parameter here
+(``shared/notes/model-spec.md`` §4 and §6 give the readings and their reasons). Only data lives
+here: the subjects that use these parameters import this module, never the other way round.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveInt, field_validator
+
+from skinnerlab.language.fields import PredictorField
+
+__all__ = [
+    "DEFAULT_PERSISTENCE",
+    "Deletion",
+    "Nonstationarity",
+    "PredictorsParameters",
+    "RandomParameters",
+    "ScriptParameters",
+    "SkinnerbotParameters",
+    "SubjectParameters",
+]
+
+Probability = Annotated[float, Field(ge=0.0, le=1.0)]
+
+
+class _Parameters(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+#: Working-memory persistence in steps per predicate kind (§2.2: AT and GOTO 2, SEE and HEAR 6,
+#: PRESS 8; the rest are readings of model-spec.md Amb-3). Counted from the last time the item
+#: was true (Amb-1).
+DEFAULT_PERSISTENCE: dict[str, int] = {
+    "AT": 2,
+    "GOTO": 2,
+    "SEE": 6,
+    "HEAR": 6,
+    "PRESS": 8,
+    "POKE": 8,
+    "RECEIVE": 6,
+    "NOT": 4,
+    "CAN": 0,
+}
+
+
+class Deletion(_Parameters):
+    """Thresholds of the three deletion rules (§2.6; model-spec.md Amb-8)."""
+
+    false_alarm_demerit: Probability = Field(
+        0.3, description="Rule 1: after a false alarm, delete a predictor whose demerit is below this."
+    )
+    displace_min_applications: PositiveInt = Field(
+        5, description="Rule 2: a predictor is displaced only after this many applications."
+    )
+    subset_merit_tolerance: Probability = Field(
+        0.05, description="Rule 3: a strict-subset predictor whose merit is within this of ours replaces us."
+    )
+    subset_min_applications: PositiveInt = Field(
+        10, description="Rule 3: the subset predictor needs this many applications first."
+    )
+
+
+class Nonstationarity(_Parameters):
+    """When a reinforcer's established predictors turn unreliable, reset its tables (§2.1.2, §3.1)."""
+
+    enabled: bool = True
+    window: PositiveInt = Field(10, description="Recent applications compared with the long-run record.")
+    established_applications: PositiveInt = Field(
+        10, description="A predictor is established after this many applications..."
+    )
+    established_merit: Probability = Field(0.7, description="...and with at least this merit.")
+    scope: Literal["all", "failing"] = Field(
+        "all",
+        description="Reset every predictor's success counts ('all'), or spare those still right "
+        "in their recent window ('failing').",
+    )
+    max_resets: PositiveInt | None = Field(None, description="Resets allowed per reinforcer; none = no limit.")
+
+
+class SkinnerbotParameters(_Parameters):
+    """The learning model of Touretzky & Saksida (1997), §2.2-§2.6."""
+
+    kind: Literal["skinnerbot"] = "skinnerbot"
+    persistence: dict[str, NonNegativeInt] = Field(
+        default_factory=lambda: dict(DEFAULT_PERSISTENCE),
+        description="Working-memory persistence in steps per predicate kind (§2.2); "
+        "kinds not given keep the paper's values.",
+    )
+    default_persistence: NonNegativeInt = Field(6, description="Persistence of predicate kinds not listed.")
+    exploration: Probability = Field(
+        0.1, description="Chance of a random available action even when a predictor applies (§2.5)."
+    )
+    lookahead: Annotated[int, Field(ge=0, le=3)] = Field(
+        2, description="Steps ahead over which :prev and :past terms may still be completed (Figure 5)."
+    )
+    max_terms: Annotated[int, Field(ge=1, le=6)] = Field(3, description="Largest conjunction searched.")
+    best_sd: Annotated[float, Field(ge=0.0)] = Field(
+        1.0, description="'Best' conjunctions lie this many standard deviations above the mean (§2.3)."
+    )
+    picks_on_tie: PositiveInt = Field(2, description="Candidates made predictors on a tie (§2.6: two).")
+    stimulus_counting: Literal["onset", "presence"] = Field(
+        "onset", description="A stimulus reinforcer counts as received at its onset, or on every step it is present."
+    )
+    reinforced_by: Literal["acquired", "primary"] = Field(
+        "acquired",
+        description="What makes NOT(reinforced) false: any acquired reinforcer except CAN goals, "
+        "or only primary ones (§3.1; model-spec.md Amb-4).",
+    )
+    acquisition_merit: Probability = Field(
+        0.5, description="A stimulus becomes a conditioned reinforcer in a predictor of this merit (§2.4)."
+    )
+    deletion: Deletion = Field(default_factory=Deletion)
+    nonstationarity: Nonstationarity = Field(default_factory=Nonstationarity)
+
+    @field_validator("persistence", mode="after")
+    @classmethod
+    def _keep_paper_values(cls, value: dict[str, int]) -> dict[str, int]:
+        return {**DEFAULT_PERSISTENCE, **value}
+
+
+class RandomParameters(_Parameters):
+    """A subject that takes a uniformly random available action each step."""
+
+    kind: Literal["random"] = "random"
+
+
+class ScriptParameters(_Parameters):
+    """A subject that plays a fixed list of actions, for tests and demonstrations."""
+
+    kind: Literal["script"] = "script"
+    actions: list[str] = Field(default_factory=list, description="Actions to take in order, e.g. GOTO(sw1-loc).")
+    then: Literal["repeat", "random", "stop"] = Field(
+        "random", description="What to do when the list runs out: start again, act at random, or end the run."
+    )
+
+
+class PredictorsParameters(_Parameters):
+    """A fixed set of predictors acting with the skinnerbot's action selection, without learning."""
+
+    kind: Literal["predictors"] = "predictors"
+    predictors: list[PredictorField] = Field(default_factory=list, description="Predictors in the paper's notation.")
+    exploration: Probability = 0.0
+    lookahead: Annotated[int, Field(ge=0, le=3)] = 2
+    persistence: dict[str, NonNegativeInt] = Field(default_factory=lambda: dict(DEFAULT_PERSISTENCE))
+    default_persistence: NonNegativeInt = 6
+
+    @field_validator("persistence", mode="after")
+    @classmethod
+    def _keep_paper_values(cls, value: dict[str, int]) -> dict[str, int]:
+        return {**DEFAULT_PERSISTENCE, **value}
+
+
+SubjectParameters = Annotated[
+    SkinnerbotParameters | RandomParameters | ScriptParameters | PredictorsParameters,
+    Field(discriminator="kind"),
+]

@@ -1,0 +1,362 @@
+"""The protocol file format: a Skinner box, its contingencies, and staged training, as data.
+
+A protocol says what the box is (locations, devices and their states), what the subject perceives
+(stimuli) and can do (actions, and when each is available), what reinforces it (reinforcers and
+how they are delivered), and how the trainer stages the training (stages of trials, each trial a
+state machine of phases, with criteria, correction trials, free reinforcers and extinction).
+Nothing about any particular task lives in Python: the engine runs any protocol.
+
+Step semantics, which every protocol relies on (issue "The engine" implements them): at step ``t``
+the subject perceives the box's state, acts, and then the box applies the transitions and effects
+that the action, the percepts or a timer triggered; their result is what the subject perceives at
+``t+1``. So a switch pressed at ``t`` makes the pump run at ``t+1`` and, with ``delay: 1``, water
+arrive at ``t+2`` (Figure 5, steps 2988-2990).
+
+The models are strict (unknown keys are errors) and immutable; expressions are parsed on load
+(see :mod:`skinnerlab.language.expression`).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    NonNegativeInt,
+    PositiveInt,
+    StringConstraints,
+    field_validator,
+    model_validator,
+)
+
+from skinnerlab.language.expression import Condition, Fixed
+from skinnerlab.language.fields import (
+    ConditionField,
+    DurationField,
+    EffectField,
+    GeneratorField,
+    PatternField,
+)
+from skinnerlab.language.predicate import Predicate
+from skinnerlab.parameters import SkinnerbotParameters, SubjectParameters
+
+__all__ = [
+    "END",
+    "GOTO",
+    "LOCATION",
+    "Box",
+    "ConditionalTransition",
+    "Correction",
+    "Criterion",
+    "Device",
+    "Extinction",
+    "FreeReinforcement",
+    "Outcome",
+    "Phase",
+    "Protocol",
+    "Regression",
+    "Reinforcer",
+    "Reversion",
+    "Stage",
+    "Timeout",
+    "Transition",
+    "Trial",
+]
+
+#: The built-in movement vocabulary: ``GOTO(x)`` moves the subject, which is ``AT(x)`` next step.
+GOTO = "GOTO"
+LOCATION = "AT"
+#: The pseudo-phase a transition names to end the trial.
+END = "end"
+
+NAME_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*$"
+Name = Annotated[str, StringConstraints(pattern=NAME_PATTERN, strict=True)]
+Reference = Annotated[str, StringConstraints(pattern=r"^\$?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*$", strict=True)]
+Probability = Annotated[float, Field(ge=0.0, le=1.0)]
+Outcome = Literal["correct", "incorrect", "omission"]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+def _unique(values: list[str], what: str) -> list[str]:
+    seen: set[str] = set()
+    for value in values:
+        if value in seen:
+            raise ValueError(f"{what} '{value}' is listed twice")
+        seen.add(value)
+    return values
+
+
+# --- the box ---------------------------------------------------------------------------------
+
+
+class Reversion(_Model):
+    """A device that returns to a state by itself: the pump runs for one step, then stops."""
+
+    after: PositiveInt = Field(description="Steps the device stays in another state before reverting.")
+    to: Name = Field(description="The state it reverts to.")
+
+
+class Device(_Model):
+    """A device of the box with discrete states: a switch, a light, a pump, a trainer's button."""
+
+    states: Annotated[list[Name], Field(min_length=1)] = Field(description="Its states; the first is the initial one.")
+    initial: Name | None = Field(None, description="The initial state, if not the first listed.")
+    at: Name | None = Field(None, description="The location the device is at, if it has one.")
+    reverts: Reversion | None = None
+    description: str = ""
+
+    @field_validator("states")
+    @classmethod
+    def _distinct(cls, states: list[str]) -> list[str]:
+        return _unique(states, "state")
+
+    @property
+    def initial_state(self) -> str:
+        """The state the device starts in."""
+        return self.initial if self.initial is not None else self.states[0]
+
+
+class Reinforcer(_Model):
+    """A reinforcer the box delivers, such as ``RECEIVE(water)`` or a trainer's ``SENSE(reward)``.
+
+    It becomes available ``delay`` steps after ``when`` holds and stays available for
+    ``available_for`` steps; the subject receives it (and perceives its predicate) on the first of
+    those steps it is at ``at`` (anywhere, if ``at`` is not given). Receiving it uses it up.
+    """
+
+    primary: bool = Field(True, description="An innate reinforcer (water, food, a trainer's reward), §1.2.")
+    when: ConditionField = Field(description="The box state that delivers it, e.g. 'pump = running'.")
+    delay: NonNegativeInt = Field(1, description="Steps from 'when' holding to availability.")
+    at: Name | None = Field(None, description="Where it is collected (a location), if anywhere in particular.")
+    available_for: PositiveInt = Field(1, description="Steps it stays available if not collected.")
+
+
+class Box(_Model):
+    """The Skinner box: locations, devices, what the subject perceives and can do, what reinforces it."""
+
+    locations: Annotated[list[Name], Field(min_length=1)]
+    start: Name = Field(description="Where the subject starts.")
+    devices: dict[Name, Device] = Field(default_factory=dict)
+    stimuli: dict[PatternField, ConditionField] = Field(
+        default_factory=dict,
+        description="Predicates the subject perceives while their condition holds, e.g. "
+        "'SEE(light): light = on'. AT(location) is perceived from where the subject is.",
+    )
+    actions: dict[PatternField, ConditionField] = Field(
+        description="Actions and when each is available, e.g. 'PRESS(switch1): AT(sw1-loc) & switch1 = "
+        "extended'. 'GOTO(*): always' offers GOTO(x) for every location; GOTO(x) moves the subject to x."
+    )
+    reinforcers: dict[PatternField, Reinforcer] = Field(default_factory=dict)
+
+    @field_validator("locations")
+    @classmethod
+    def _distinct(cls, locations: list[str]) -> list[str]:
+        return _unique(locations, "location")
+
+    def action_predicates(self) -> dict[Predicate, Condition]:
+        """Every ground action with its availability condition (``GOTO(*)`` expanded)."""
+        expanded: dict[Predicate, Condition] = {}
+        for pattern, condition in self.actions.items():
+            if pattern.argument == "*":
+                for location in self.locations:
+                    expanded[Predicate(pattern.name, location)] = condition
+            else:
+                expanded[pattern] = condition
+        return expanded
+
+    def percept_predicates(self) -> set[Predicate]:
+        """Every predicate the subject can perceive: stimuli, locations and reinforcers."""
+        return {
+            *self.stimuli,
+            *(Predicate(LOCATION, location) for location in self.locations),
+            *self.reinforcers,
+        }
+
+
+# --- trials ----------------------------------------------------------------------------------
+
+
+class _Consequence(_Model):
+    do: list[EffectField] = Field(default_factory=list, description="Effects applied, in order.")
+    outcome: Outcome | None = Field(None, description="The trial's outcome, if this decides it.")
+    choice: Reference | None = Field(
+        None, description="What the subject chose (a value or a $variable), counted by correction trials."
+    )
+    next: Name = Field(description="The phase to enter, or 'end' to end the trial.")
+
+
+class Transition(_Consequence):
+    """What happens when an event of a phase occurs: effects, an outcome, the next phase."""
+
+    guard: ConditionField | None = Field(None, alias="if", description="Only when this condition holds.")
+    times: PositiveInt = Field(1, description="Fire on this occurrence of the event within the phase (N pokes).")
+
+
+class ConditionalTransition(_Consequence):
+    """A transition taken as soon as a condition holds."""
+
+    guard: ConditionField = Field(alias="if", description="The condition.")
+
+
+class Timeout(_Consequence):
+    """A phase timer of fixed or random length; it fires when the phase has lasted that long."""
+
+    after: DurationField = Field(description="Steps, e.g. 6, 'uniform(5, 15)', 'geometric(0.1)', '$delay'.")
+
+
+class Phase(_Model):
+    """One state of a trial's state machine (pyControl's state, Bpod's state matrix row)."""
+
+    description: str = ""
+    enter: list[EffectField] = Field(default_factory=list, description="Effects applied on entering.")
+    on: dict[PatternField, Transition | list[Transition]] = Field(
+        default_factory=dict,
+        description="Events (an action the subject takes, or a predicate it perceives) and what they do; "
+        "a list is tried in order, the first whose 'if' holds fires.",
+    )
+    when: list[ConditionalTransition] = Field(default_factory=list)
+    timeout: Timeout | None = None
+
+    def transitions(self) -> list[tuple[Predicate | None, _Consequence]]:
+        """Every way out of this phase as ``(event or None, transition)``, in the file's order."""
+        found: list[tuple[Predicate | None, _Consequence]] = []
+        for event, value in self.on.items():
+            for transition in value if isinstance(value, list) else [value]:
+                found.append((event, transition))
+        found.extend((None, transition) for transition in self.when)
+        if self.timeout is not None:
+            found.append((None, self.timeout))
+        return found
+
+
+class Trial(_Model):
+    """A trial: variables drawn at its start, a state machine of phases, an inter-trial interval."""
+
+    variables: dict[Name, GeneratorField] = Field(
+        default_factory=dict,
+        description="Drawn in order at the start of each trial, e.g. 'sample: alternate(switch1, switch2)', "
+        "'other: other($sample)'. '$correction' is built in: true on a correction trial.",
+    )
+    phases: Annotated[dict[Name, Phase], Field(min_length=1)]
+    start: Name | None = Field(None, description="The first phase, if not the first listed.")
+    at_end: list[EffectField] = Field(default_factory=list, description="Effects applied whenever the trial ends.")
+    max_steps: PositiveInt | None = Field(None, description="End the trial as an omission after this many steps.")
+    inter_trial: DurationField = Field(Fixed(0), description="Steps between the end of a trial and the next.")
+
+    @property
+    def start_phase(self) -> str:
+        """The name of the phase a trial starts in."""
+        return self.start if self.start is not None else next(iter(self.phases))
+
+
+# --- stages and the trainer ------------------------------------------------------------------
+
+
+class Criterion(_Model):
+    """End the stage once accuracy over the last ``window`` trials reaches ``accuracy``."""
+
+    accuracy: Probability = Field(description="Fraction correct of correct + incorrect trials.")
+    window: PositiveInt = Field(description="Over how many of the most recent trials.")
+
+
+class Regression(_Model):
+    """Go back to an earlier stage when the subject stalls (pyoperant's shaping 'revert')."""
+
+    to: Name = Field(description="The earlier stage to go back to.")
+    accuracy_below: Probability
+    window: PositiveInt = Field(description="Judged over this many recent trials, once that many have run.")
+
+
+class Correction(_Model):
+    """Correction trials against a side bias (§4.1).
+
+    Over the last ``window`` trials with a recorded ``choice``, if one value was chosen more than
+    ``bias_ratio`` times as often as another (or ``min_choices`` times against none), the next
+    trial is a correction trial: ``$correction`` is true and ``variable`` is set to the value chosen
+    least (``sample: under-chosen``) or left as drawn (``sample: scheduled``).
+    """
+
+    variable: Name = Field(description="The trial variable that holds the correct choice, e.g. sample.")
+    window: PositiveInt = 10
+    bias_ratio: Annotated[float, Field(gt=1.0)] = 2.0
+    min_choices: PositiveInt = Field(
+        3, description="Choices of one value, with none of the other, that count as a bias."
+    )
+    sample: Literal["under-chosen", "scheduled"] = "under-chosen"
+
+
+class FreeReinforcement(_Model):
+    """Free reinforcers at random times, whatever the subject does (magazine training, §3.1)."""
+
+    every: DurationField = Field(description="Steps between deliveries, e.g. 15 or 'uniform(5, 15)'.")
+    do: Annotated[list[EffectField], Field(min_length=1)] = Field(description="Effects that deliver it.")
+
+
+class Extinction(_Model):
+    """A stage where contingencies are withheld: effects on these devices and these reinforcers do nothing."""
+
+    withhold: Annotated[list[str], Field(min_length=1)] = Field(
+        description="Device names (their effects are skipped) and reinforcer predicates (never delivered)."
+    )
+
+
+class Stage(_Model):
+    """A training stage: trials of one structure until a count, a step limit or a criterion is met."""
+
+    name: Name
+    description: str = ""
+    trials: PositiveInt | None = Field(None, description="Trials in the stage, or the cap with a criterion.")
+    steps: PositiveInt | None = Field(None, description="Steps in the stage, or the cap (a free-operant session).")
+    criterion: Criterion | None = None
+    regress: Regression | None = None
+    trial: Trial | None = Field(None, description="The trial structure; none for a free-operant stage.")
+    correction: Correction | None = None
+    free_reinforcement: FreeReinforcement | None = None
+    extinction: Extinction | None = None
+
+    @model_validator(mode="after")
+    def _can_end(self) -> Stage:
+        if self.trials is None and self.steps is None:
+            raise ValueError(
+                f"stage '{self.name}' never ends: give 'trials' (a count, or the cap for a criterion) or 'steps'"
+            )
+        if self.trial is None and self.steps is None:
+            raise ValueError(f"stage '{self.name}' has no trials, so it needs 'steps' (its length)")
+        if self.trial is None and (self.trials is not None or self.criterion is not None or self.correction):
+            raise ValueError(f"stage '{self.name}' counts trials but has no 'trial' structure")
+        if self.criterion is not None and self.trials is not None and self.criterion.window > self.trials:
+            raise ValueError(
+                f"stage '{self.name}': the criterion's window of {self.criterion.window} trials is longer "
+                f"than the stage's cap of {self.trials} trials, so it can never be met"
+            )
+        if self.criterion is not None and self.trials is None and self.steps is None:
+            raise ValueError(f"stage '{self.name}': a criterion needs a cap ('trials' or 'steps')")
+        return self
+
+
+class Protocol(_Model):
+    """A training protocol: metadata, the subject, the box and the stages in order."""
+
+    name: Name = Field(description="A short identifier; traces are named after it.")
+    title: str = ""
+    description: str = ""
+    references: list[str] = Field(default_factory=list)
+    tags: list[str] = Field(default_factory=list)
+    seed: NonNegativeInt = Field(0, description="The default seed; --seed overrides it.")
+    max_steps: PositiveInt | None = Field(
+        200_000, description="End the run after this many steps, whatever the stages say."
+    )
+    subject: SubjectParameters = Field(default_factory=SkinnerbotParameters)
+    box: Box
+    stages: Annotated[list[Stage], Field(min_length=1)]
+
+    @field_validator("stages")
+    @classmethod
+    def _distinct_stages(cls, stages: list[Stage]) -> list[Stage]:
+        _unique([stage.name for stage in stages], "stage")
+        return stages

@@ -1,0 +1,136 @@
+"""The records of a run: the contract between the engine, which emits them, and the trace, which
+stores them (one MCAP topic and JSON Schema per kind) and reads them back.
+
+A small closed set, in the manner of pyControl's typed event log: what happened at each step, how
+each trial and stage ended, and, for a learning subject, when predictors and reinforcers came and
+went. Times are simulated steps; ``t`` is the step number, counted from 0.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+__all__ = [
+    "RECORD_TYPES",
+    "PredictorRecord",
+    "Record",
+    "ReinforcerRecord",
+    "RunRecord",
+    "StageRecord",
+    "StepRecord",
+    "TrialRecord",
+]
+
+Outcome = Literal["correct", "incorrect", "omission"]
+
+
+class Record(BaseModel):
+    """Base of every record; ``topic`` is the MCAP topic it is written on."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    topic: ClassVar[str]
+
+    t: int = Field(description="The step this record belongs to.")
+
+
+class StepRecord(Record):
+    """One step: what the subject perceived and could do, what it did and why (Figure 5)."""
+
+    topic: ClassVar[str] = "/step"
+
+    stage: str
+    trial: int = Field(description="The trial in progress, or the next one during an inter-trial interval (1-based).")
+    phase: str | None = Field(description="The trial phase, or None between trials.")
+    internal: list[str] = Field(
+        default_factory=list, description="The subject's own predicates this step: NOT(reinforced), CAN goals."
+    )
+    percepts: list[str] = Field(description="Predicates the subject perceived from the box, in the box's order.")
+    available: list[str] = Field(description="Actions available to it.")
+    action: str | None = Field(description="The action it took (None: none was available, or it idled).")
+    predictor: int | None = Field(None, description="The predictor that chose the action; None when clueless.")
+    requested_by: int | None = Field(None, description="The predictor whose CAN goal requested it ('[req by 211]').")
+    devices: dict[str, str] = Field(description="Every device's state.")
+    received: list[str] = Field(default_factory=list, description="Reinforcers delivered to the subject this step.")
+
+
+class TrialRecord(Record):
+    """A trial that ended at step ``t``."""
+
+    topic: ClassVar[str] = "/trial"
+
+    stage: str
+    trial: int = Field(description="Trial number in the run (1-based).")
+    index: int = Field(description="Trial number within its stage (1-based).")
+    start: int = Field(description="Its first step.")
+    outcome: Outcome | None
+    choice: str | None = None
+    correction: bool = False
+    variables: dict[str, str] = Field(default_factory=dict)
+
+
+class StageRecord(Record):
+    """A stage that ended at step ``t``, with its figures."""
+
+    topic: ClassVar[str] = "/stage"
+
+    stage: str
+    index: int = Field(description="Its position in the protocol (0-based).")
+    start: int
+    reason: Literal["trials", "criterion", "steps", "regress", "max_steps", "interrupted", "script"]
+    trials: int
+    steps: int
+    reinforcers: int = Field(description="Primary reinforcers received.")
+    correct: int
+    incorrect: int
+    omissions: int
+
+
+class PredictorRecord(Record):
+    """A learning subject created or deleted a predictor (§2.6)."""
+
+    topic: ClassVar[str] = "/predictor"
+
+    event: Literal["created", "deleted", "snapshot"] = Field(
+        description="'snapshot': the predictor's counts when a stage or the run ended."
+    )
+    id: int
+    text: str = Field(description="The predictor in the paper's notation.")
+    consequent: str
+    applications: int = 0
+    successes: int = 0
+    merit: float = 0.0
+    demerit: float = 1.0
+    reason: str = Field("", description="Why: the creation trigger, or the deletion rule that fired.")
+
+
+class ReinforcerRecord(Record):
+    """A learning subject acquired a conditioned reinforcer, or reset one's tables (§2.4, §2.1.2)."""
+
+    topic: ClassVar[str] = "/reinforcer"
+
+    event: Literal["acquired", "reset"]
+    reinforcer: str
+    level: int = Field(0, description="0 for a primary reinforcer; one more per link of the chain.")
+    reason: str = ""
+
+
+class RunRecord(Record):
+    """The end of the run (the last record of a finished trace)."""
+
+    topic: ClassVar[str] = "/run"
+
+    reason: Literal["completed", "max_steps", "interrupted", "script"]
+    steps: int
+    stages_completed: int
+
+
+RECORD_TYPES: tuple[type[Record], ...] = (
+    StepRecord,
+    TrialRecord,
+    StageRecord,
+    PredictorRecord,
+    ReinforcerRecord,
+    RunRecord,
+)
