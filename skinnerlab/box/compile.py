@@ -1,0 +1,134 @@
+"""Conditions and effects compiled to plain closures, so the per-step loop only calls functions.
+
+A condition becomes a function of the box's :class:`Situation` at one step; an effect becomes a
+``(device, state, guard)`` triple. Variables are bound before compiling (a trial compiles its
+phases once per distinct set of variable values), so nothing is looked up by name per step, and
+constant parts fold away (``$correction`` is known when a trial starts).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from skinnerlab.language.expression import (
+    AllOf,
+    Always,
+    AnyOf,
+    Assign,
+    Condition,
+    Equals,
+    Flag,
+    Holds,
+    Never,
+    Not,
+    substitute,
+)
+from skinnerlab.language.predicate import Predicate
+from skinnerlab.protocol.model import LOCATION
+
+__all__ = ["ALWAYS", "NEVER", "CompiledEffect", "Situation", "Test", "compile_condition", "compile_effect"]
+
+
+class Situation:
+    """What conditions are judged against at one step: device states, place, percepts, action."""
+
+    __slots__ = ("action", "devices", "location", "percepts")
+
+    def __init__(self, devices: dict[str, str], location: str) -> None:
+        self.devices = devices
+        self.location = location
+        self.percepts: set[Predicate] = set()
+        self.action: Predicate | None = None
+
+
+Test = Callable[[Situation], bool]
+
+
+def ALWAYS(situation: Situation) -> bool:  # noqa: N802 - a constant-like function
+    """The condition that always holds."""
+    return True
+
+
+def NEVER(situation: Situation) -> bool:  # noqa: N802
+    """The condition that never holds."""
+    return False
+
+
+@dataclass(frozen=True, slots=True)
+class CompiledEffect:
+    """``device := state``, applied at the end of a step when ``guard`` (if any) holds."""
+
+    device: str
+    state: str
+    guard: Test | None = None
+
+
+def compile_condition(
+    condition: Condition, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+) -> Test:
+    """A closure for ``condition`` with trial variables bound (``domains``: each variable's values)."""
+    if isinstance(condition, Always):
+        return ALWAYS
+    if isinstance(condition, Never):
+        return NEVER
+    if isinstance(condition, Flag):
+        return ALWAYS if flags.get(condition.variable, False) else NEVER
+    if isinstance(condition, Holds):
+        predicate = substitute(condition.pattern, bindings)
+        if predicate.name == LOCATION and isinstance(predicate.argument, str):
+            place = predicate.argument
+            return lambda s: s.location == place
+        return lambda s: s.action is predicate or predicate in s.percepts
+    if isinstance(condition, Equals):
+        left, right = condition.left, condition.right
+        if left.is_variable and (right.is_variable or right.text in domains.get(left.variable, ())):
+            same = left.resolve(bindings) == right.resolve(bindings)
+            return ALWAYS if same != condition.negated else NEVER
+        device, state = left.resolve(bindings), right.resolve(bindings)
+        if condition.negated:
+            return lambda s: s.devices[device] != state
+        return lambda s: s.devices[device] == state
+    if isinstance(condition, Not):
+        inner = compile_condition(condition.operand, bindings, flags, domains)
+        if inner is ALWAYS:
+            return NEVER
+        if inner is NEVER:
+            return ALWAYS
+        return lambda s: not inner(s)
+    if isinstance(condition, (AllOf, AnyOf)):
+        parts = [compile_condition(o, bindings, flags, domains) for o in condition.operands]
+        if isinstance(condition, AllOf):
+            if any(p is NEVER for p in parts):
+                return NEVER
+            parts = [p for p in parts if p is not ALWAYS]
+            if not parts:
+                return ALWAYS
+            return parts[0] if len(parts) == 1 else lambda s: all(p(s) for p in parts)
+        if any(p is ALWAYS for p in parts):
+            return ALWAYS
+        parts = [p for p in parts if p is not NEVER]
+        if not parts:
+            return NEVER
+        return parts[0] if len(parts) == 1 else lambda s: any(p(s) for p in parts)
+    raise TypeError(f"not a condition: {condition!r}")
+
+
+def compile_effect(
+    effect: Assign, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+) -> CompiledEffect | None:
+    """The effect with variables bound; None when its guard can never hold."""
+    guard: Test | None = None
+    if effect.guard is not None:
+        guard = compile_condition(effect.guard, bindings, flags, domains)
+        if effect.unless:
+            guard = NEVER if guard is ALWAYS else ALWAYS if guard is NEVER else _negate(guard)
+        if guard is NEVER:
+            return None
+        if guard is ALWAYS:
+            guard = None
+    return CompiledEffect(effect.device.resolve(bindings), effect.state.resolve(bindings), guard)
+
+
+def _negate(test: Test) -> Test:
+    return lambda s: not test(s)

@@ -1,0 +1,187 @@
+"""A trial in progress: its state machine of phases, compiled for the trial's variable values.
+
+Each step the trainer asks the current phase whether one of its ways out fires (an event the
+subject caused, a condition, a timer), in the order the protocol lists them; the first that does
+applies its effects and enters the next phase or ends the trial. Phases are compiled once per
+distinct set of variable values (a :class:`TrialPlan`), so the per-step work is closure calls.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from skinnerlab.box.compile import CompiledEffect, Situation, Test, compile_condition, compile_effect
+from skinnerlab.engine.variables import draw_duration
+from skinnerlab.language.expression import Assign, Duration, Reference, substitute
+from skinnerlab.language.predicate import Predicate
+from skinnerlab.protocol.model import END, Phase, Trial
+
+__all__ = ["CompiledPhase", "CompiledTransition", "TrialPlan", "TrialRun"]
+
+
+@dataclass(slots=True)
+class CompiledTransition:
+    """One way out of a phase, with variables bound."""
+
+    event: Predicate | None  # None: a 'when' condition or the timeout
+    guard: Test | None
+    times: int
+    effects: list[CompiledEffect]
+    outcome: str | None
+    choice: str | None
+    next: str
+
+
+@dataclass(slots=True)
+class CompiledPhase:
+    """A phase ready to run: its entry effects, ways out in order, and timer."""
+
+    name: str
+    enter: list[CompiledEffect]
+    transitions: list[CompiledTransition]
+    events: tuple[Predicate, ...]  # the distinct events it counts
+    timeout: CompiledTransition | None
+    timeout_after: Duration | None
+
+
+@dataclass(slots=True)
+class TrialPlan:
+    """A trial structure compiled for one set of variable values."""
+
+    phases: dict[str, CompiledPhase]
+    start: str
+    at_end: list[CompiledEffect]
+    max_steps: int | None
+
+
+def _effects(
+    effects: list[Assign], bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+) -> list[CompiledEffect]:
+    compiled = (compile_effect(effect, bindings, flags, domains) for effect in effects)
+    return [effect for effect in compiled if effect is not None]
+
+
+def _choice(choice: str | None, bindings: Mapping[str, str]) -> str | None:
+    return None if choice is None else Reference(choice).resolve(bindings)
+
+
+def compile_trial(
+    trial: Trial, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+) -> TrialPlan:
+    """Compile ``trial`` for one set of variable values and flags."""
+
+    def transition(event: Predicate | None, spec, guard: Test | None) -> CompiledTransition:
+        return CompiledTransition(
+            event,
+            guard,
+            getattr(spec, "times", 1),
+            _effects(spec.do, bindings, flags, domains),
+            spec.outcome,
+            _choice(spec.choice, bindings),
+            spec.next,
+        )
+
+    def guard_of(spec) -> Test | None:
+        condition = getattr(spec, "guard", None)
+        return None if condition is None else compile_condition(condition, bindings, flags, domains)
+
+    def phase(name: str, spec: Phase) -> CompiledPhase:
+        transitions: list[CompiledTransition] = []
+        for pattern, value in spec.on.items():
+            event = substitute(pattern, bindings)
+            for item in value if isinstance(value, list) else [value]:
+                transitions.append(transition(event, item, guard_of(item)))
+        for item in spec.when:
+            transitions.append(transition(None, item, guard_of(item)))
+        timeout = spec.timeout
+        events = tuple(dict.fromkeys(t.event for t in transitions if t.event is not None))
+        return CompiledPhase(
+            name,
+            _effects(spec.enter, bindings, flags, domains),
+            transitions,
+            events,
+            transition(None, timeout, None) if timeout is not None else None,
+            timeout.after if timeout is not None else None,
+        )
+
+    return TrialPlan(
+        {name: phase(name, spec) for name, spec in trial.phases.items()},
+        trial.start_phase,
+        _effects(trial.at_end, bindings, flags, domains),
+        trial.max_steps,
+    )
+
+
+def applied(effects: list[CompiledEffect], situation: Situation) -> list[tuple[str, str]]:
+    """The ``(device, state)`` assignments of ``effects`` whose guards hold now."""
+    return [(e.device, e.state) for e in effects if e.guard is None or e.guard(situation)]
+
+
+@dataclass(slots=True)
+class TrialRun:
+    """One trial in progress."""
+
+    plan: TrialPlan
+    bindings: dict[str, str]
+    correction: bool
+    number: int  # in the run, from 1
+    index: int  # in its stage, from 1
+    start: int  # its first step
+    rng: random.Random
+    phase: CompiledPhase = field(init=False)
+    steps_in_phase: int = 0
+    steps_in_trial: int = 0
+    timer: int | None = None
+    counts: dict[Predicate, int] = field(default_factory=dict)
+    outcome: str | None = None
+    choice: str | None = None
+
+    def enter(self, name: str, assignments: list[tuple[str, str]], situation: Situation) -> None:
+        """Enter phase ``name``: its entry effects, fresh counters, a newly drawn timer."""
+        self.phase = phase = self.plan.phases[name]
+        self.steps_in_phase = 0
+        self.counts = {}
+        self.timer = (
+            None if phase.timeout_after is None else draw_duration(phase.timeout_after, self.rng, self.bindings)
+        )
+        assignments.extend(applied(phase.enter, situation))
+
+    def step(self, situation: Situation, assignments: list[tuple[str, str]]) -> bool:
+        """End-of-step processing; returns True when the trial has ended."""
+        self.steps_in_phase += 1
+        self.steps_in_trial += 1
+        phase = self.phase
+        counts = self.counts
+        for event in phase.events:
+            if situation.action is event or event in situation.percepts:
+                counts[event] = counts.get(event, 0) + 1
+        fired: CompiledTransition | None = None
+        for transition in phase.transitions:
+            event = transition.event
+            if event is not None and counts.get(event, 0) < transition.times:
+                continue
+            if event is not None and not (situation.action is event or event in situation.percepts):
+                continue
+            if transition.guard is None or transition.guard(situation):
+                fired = transition
+                break
+        if fired is None and self.timer is not None and self.steps_in_phase >= self.timer:
+            fired = phase.timeout
+        if fired is None:
+            if self.plan.max_steps is not None and self.steps_in_trial >= self.plan.max_steps:
+                self.outcome = "omission"
+                assignments.extend(applied(self.plan.at_end, situation))
+                return True
+            return False
+        assignments.extend(applied(fired.effects, situation))
+        if fired.outcome is not None:
+            self.outcome = fired.outcome
+        if fired.choice is not None:
+            self.choice = fired.choice
+        if fired.next == END:
+            assignments.extend(applied(self.plan.at_end, situation))
+            return True
+        self.enter(fired.next, assignments, situation)
+        return False

@@ -1,0 +1,44 @@
+"""Subjects: what is in the box. The Subject interface and its implementations."""
+
+from __future__ import annotations
+
+import random
+
+from skinnerlab.errors import SkinnerlabError, did_you_mean
+from skinnerlab.parameters import RandomParameters, ScriptParameters, SubjectParameters
+from skinnerlab.subjects.random import RandomSubject
+from skinnerlab.subjects.script import ScriptError, ScriptSubject
+from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
+
+__all__ = [
+    "SUBJECT_KINDS",
+    "Decision",
+    "Observation",
+    "RandomSubject",
+    "ScriptError",
+    "ScriptSubject",
+    "Subject",
+    "SubjectContext",
+    "create_subject",
+]
+
+#: Every subject kind a protocol or ``--subject`` may name (some arrive in later versions).
+SUBJECT_KINDS = ("skinnerbot", "random", "script", "predictors")
+
+
+class UnavailableSubjectError(SkinnerlabError):
+    """A subject kind that this version cannot run yet."""
+
+
+def create_subject(parameters: SubjectParameters, context: SubjectContext, rng: random.Random) -> Subject:
+    """The subject ``parameters`` describe, with its own generator ``rng``."""
+    if isinstance(parameters, RandomParameters):
+        return RandomSubject(context, rng)
+    if isinstance(parameters, ScriptParameters):
+        return ScriptSubject(context, rng, parameters.actions, parameters.then)
+    kind = getattr(parameters, "kind", str(parameters))
+    if kind in SUBJECT_KINDS:
+        raise UnavailableSubjectError(
+            f"the {kind} subject is not implemented yet; run with --subject random or --subject script"
+        )
+    raise UnavailableSubjectError(f"unknown subject '{kind}'" + did_you_mean(kind, SUBJECT_KINDS))
