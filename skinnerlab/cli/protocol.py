@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from skinnerlab.cli.app import app, reports_errors
-from skinnerlab.errors import ProtocolError
+from skinnerlab.errors import ProtocolError, SkinnerlabError
 from skinnerlab.protocol import load_protocol, protocol_schema_text
 
 
@@ -32,11 +32,17 @@ def validate(
                 print(problem, file=sys.stderr)
             continue
         protocol = loaded.protocol
-        trials = sum(stage.trials or 0 for stage in protocol.stages)
         stages = len(protocol.stages)
+        extent = []
+        trials = sum(stage.trials or 0 for stage in protocol.stages)
+        if trials:
+            extent.append(f"up to {trials} trials")
+        steps = sum(stage.steps or 0 for stage in protocol.stages if stage.trials is None)
+        if steps:
+            extent.append(f"{steps} free-operant steps")
         print(
             f"{path}: ok — {protocol.title or protocol.name}: {stages} stage{'s' * (stages != 1)}, "
-            f"up to {trials} trials, subject {protocol.subject.kind}"
+            f"{', '.join(extent)}, subject {protocol.subject.kind}"
         )
     if invalid:
         raise typer.Exit(1)
@@ -52,4 +58,7 @@ def schema(
     if out is None:
         sys.stdout.write(text)
     else:
-        out.write_text(text, encoding="utf-8")
+        try:
+            out.write_text(text, encoding="utf-8")
+        except OSError as error:
+            raise SkinnerlabError(f"cannot write {out}: {error.strerror}") from None

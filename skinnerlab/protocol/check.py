@@ -128,10 +128,40 @@ def _check_box(box: Box) -> Iterator[Finding]:
 # --- stages, trials, phases ------------------------------------------------------------------
 
 
+def _check_stage_ending(stage: Stage, loc: Loc) -> Iterator[Finding]:
+    """A stage must be able to end, and its criterion must be satisfiable."""
+    if stage.trials is None and stage.steps is None:
+        yield Finding(
+            (*loc, "name"),
+            f"stage '{stage.name}' never ends: give 'trials' (a count, or the cap for a criterion) or 'steps'",
+        )
+    elif stage.trial is None and stage.steps is None:
+        yield Finding((*loc, "trials"), f"stage '{stage.name}' has no 'trial' structure, so it needs 'steps'")
+    if stage.trial is None:
+        for key in ("trials", "criterion", "correction", "regress"):
+            if getattr(stage, key) is not None and not (key == "trials" and stage.steps is None):
+                yield Finding((*loc, key), f"stage '{stage.name}' has '{key}' but no 'trial' structure", True)
+    if stage.criterion is not None and stage.trials is not None and stage.criterion.window > stage.trials:
+        yield Finding(
+            (*loc, "criterion", "window"),
+            f"the criterion's window of {stage.criterion.window} trials is longer than the stage's cap of "
+            f"{stage.trials} trials, so it can never be met",
+        )
+    if stage.regress is not None and stage.trials is not None and stage.regress.window > stage.trials:
+        yield Finding(
+            (*loc, "regress", "window"),
+            f"the regress window of {stage.regress.window} trials is longer than the stage's "
+            f"{stage.trials} trials, so it can never act",
+        )
+
+
 def _check_stages(protocol: Protocol) -> Iterator[Finding]:
     earlier: list[str] = []
     for index, stage in enumerate(protocol.stages):
         loc: Loc = ("stages", index)
+        if stage.name in earlier:
+            yield Finding((*loc, "name"), f"stage name '{stage.name}' is used twice; stages need distinct names")
+        yield from _check_stage_ending(stage, loc)
         variables: dict[str, Domain] = {name: frozenset({"true", "false"}) for name in BUILTIN_FLAGS}
         if stage.trial is not None:
             variables, findings = _trial_variables(stage.trial, (*loc, "trial"))
@@ -144,8 +174,12 @@ def _check_stages(protocol: Protocol) -> Iterator[Finding]:
 
 def _check_trainer(stage: Stage, scope: _Scope, loc: Loc, earlier: list[str]) -> Iterator[Finding]:
     if stage.regress is not None and stage.regress.to not in earlier:
-        where = "an earlier stage" if earlier else "an earlier stage, and this is the first"
-        yield Finding((*loc, "regress", "to"), _unknown(where, stage.regress.to, earlier))
+        target = stage.regress.to
+        if earlier:
+            message = f"'{target}' is not an earlier stage" + did_you_mean(target, earlier)
+        else:
+            message = f"'{target}' is not an earlier stage: '{stage.name}' is the first stage, so it cannot regress"
+        yield Finding((*loc, "regress", "to"), message)
     trial = stage.trial
     if stage.correction is not None and trial is not None:
         name = stage.correction.variable
@@ -194,7 +228,8 @@ def _trial_variables(trial: Trial, loc: Loc) -> tuple[dict[str, Domain], list[Fi
             findings.append(Finding((*loc, "variables", name), f"'{name}' is a built-in variable", True))
         domain, problem = _domain(generator, domains)
         if problem:
-            findings.append(Finding((*loc, "variables", name), problem))
+            fragment = f"${generator.variable}" if isinstance(generator, (OtherThan, VariableDuration)) else None
+            findings.append(Finding((*loc, "variables", name), problem, fragment=fragment))
             domain = _BROKEN
         domains[name] = domain
     return domains, findings
@@ -205,7 +240,7 @@ def _domain(generator: Generator, earlier: dict[str, Domain]) -> tuple[Domain, s
         return frozenset(generator.values), None
     if isinstance(generator, OtherThan):
         if generator.variable not in earlier:
-            return None, _unknown("earlier trial variable", generator.variable, earlier)
+            return None, _unknown("earlier trial variable", f"${generator.variable}", [f"${v}" for v in earlier])
         domain = earlier[generator.variable]
         if domain is _BROKEN:
             return _BROKEN, None
@@ -213,7 +248,7 @@ def _domain(generator: Generator, earlier: dict[str, Domain]) -> tuple[Domain, s
             return None, f"other(${generator.variable}) needs ${generator.variable} to have two or more values"
         return domain, None
     if isinstance(generator, VariableDuration) and earlier.get(generator.variable, frozenset()) is not None:
-        return None, _unknown("earlier numeric trial variable", generator.variable, earlier)
+        return None, _unknown("earlier numeric trial variable", f"${generator.variable}", [f"${v}" for v in earlier])
     return None, None
 
 
@@ -311,7 +346,7 @@ def _pattern_problems(pattern: Predicate, scope: _Scope, *, allow_actions: bool)
     if is_variable(argument):
         variable = argument[1:]
         if variable not in scope.variables:
-            yield _unknown("trial variable", variable, [v for v in scope.variables if v not in BUILTIN_FLAGS])
+            yield _unknown("trial variable", argument, _names(scope))
             return
         domain = scope.variables[variable]
         if domain is _BROKEN:
@@ -342,7 +377,9 @@ def _check_condition(condition: Condition, scope: _Scope, loc: Loc) -> Iterator[
     elif isinstance(condition, Flag):
         if condition.variable not in BUILTIN_FLAGS:
             yield Finding(
-                loc, _unknown("true/false variable", "$" + condition.variable, ["$" + f for f in BUILTIN_FLAGS])
+                loc,
+                _unknown("true/false variable", "$" + condition.variable, ["$" + f for f in BUILTIN_FLAGS]),
+                fragment="$" + condition.variable,
             )
     elif isinstance(condition, Not):
         yield from _check_condition(condition.operand, scope, loc)

@@ -11,12 +11,13 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
 import pydantic
 import yaml
 
 from skinnerlab.errors import Problem, ProtocolError, did_you_mean
+from skinnerlab.parameters import SubjectParameters
 from skinnerlab.protocol.check import Finding, check_protocol
 from skinnerlab.protocol.model import Protocol
 from skinnerlab.protocol.source import YamlDocument, load_yaml, scalar_position, validation_problems
@@ -46,6 +47,10 @@ class Override:
         return self.source
 
 
+#: Keys of any subject's parameters: ``--set exploration=0.2`` means ``--set subject.exploration=0.2``.
+_SUBJECT_KEYS = sorted({key for model in get_args(get_args(SubjectParameters)[0]) for key in model.model_fields})
+
+
 def parse_override(text: str) -> Override:
     """Parse ``subject.exploration=0.2`` (a path into the protocol, then a YAML value).
 
@@ -61,6 +66,9 @@ def parse_override(text: str) -> Override:
     if any(not part for part in path):
         raise ProtocolError([Problem(where, 0, 0, f"'{key}' has an empty part; write keys as a.b.c")])
     if path[0] not in Protocol.model_fields:
+        if path[0] not in _SUBJECT_KEYS:
+            known = [*Protocol.model_fields, *_SUBJECT_KEYS]
+            raise ProtocolError([Problem(where, 0, 0, f"unknown key '{path[0]}'" + did_you_mean(path[0], known))])
         path = ("subject", *path)
     try:
         value = load_yaml(f"value: {raw}\n", where).data["value"] if raw.strip() else ""
@@ -72,6 +80,8 @@ def parse_override(text: str) -> Override:
 def _apply(data: dict[str, Any], override: Override) -> list[Problem]:
     """Set ``override`` in ``data`` in place; stages may be named instead of numbered."""
     node: Any = data
+    if override.path[0] == "subject" and not isinstance(data.get("subject"), dict):
+        data["subject"] = {"kind": "skinnerbot"}  # the default subject, made explicit to be overridden
     for depth, part in enumerate(override.path[:-1]):
         if isinstance(node, list):
             index = _list_index(node, part)

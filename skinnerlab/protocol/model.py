@@ -28,7 +28,6 @@ from pydantic import (
     PositiveInt,
     StringConstraints,
     field_validator,
-    model_validator,
 )
 
 from skinnerlab.language.expression import Condition, Fixed
@@ -319,25 +318,6 @@ class Stage(_Model):
     free_reinforcement: FreeReinforcement | None = None
     extinction: Extinction | None = None
 
-    @model_validator(mode="after")
-    def _can_end(self) -> Stage:
-        if self.trials is None and self.steps is None:
-            raise ValueError(
-                f"stage '{self.name}' never ends: give 'trials' (a count, or the cap for a criterion) or 'steps'"
-            )
-        if self.trial is None and self.steps is None:
-            raise ValueError(f"stage '{self.name}' has no trials, so it needs 'steps' (its length)")
-        if self.trial is None and (self.trials is not None or self.criterion is not None or self.correction):
-            raise ValueError(f"stage '{self.name}' counts trials but has no 'trial' structure")
-        if self.criterion is not None and self.trials is not None and self.criterion.window > self.trials:
-            raise ValueError(
-                f"stage '{self.name}': the criterion's window of {self.criterion.window} trials is longer "
-                f"than the stage's cap of {self.trials} trials, so it can never be met"
-            )
-        if self.criterion is not None and self.trials is None and self.steps is None:
-            raise ValueError(f"stage '{self.name}': a criterion needs a cap ('trials' or 'steps')")
-        return self
-
 
 class Protocol(_Model):
     """A training protocol: metadata, the subject, the box and the stages in order."""
@@ -354,9 +334,3 @@ class Protocol(_Model):
     subject: SubjectParameters = Field(default_factory=SkinnerbotParameters)
     box: Box
     stages: Annotated[list[Stage], Field(min_length=1)]
-
-    @field_validator("stages")
-    @classmethod
-    def _distinct_stages(cls, stages: list[Stage]) -> list[Stage]:
-        _unique([stage.name for stage in stages], "stage")
-        return stages
