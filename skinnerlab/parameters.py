@@ -144,6 +144,11 @@ class PredictorsParameters(_Parameters):
 
     kind: Literal["predictors"] = "predictors"
     predictors: list[PredictorField] = Field(default_factory=list, description="Predictors in the paper's notation.")
+    levels: dict[str, NonNegativeInt] = Field(
+        default_factory=dict,
+        description="Each goal's level in the chain (0 = primary), e.g. {'SEE(light)': 4}; "
+        "by default derived from the predictors (A20).",
+    )
     exploration: Probability = 0.0
     lookahead: Annotated[int, Field(ge=0, le=3)] = 2
     persistence: dict[str, NonNegativeInt] = Field(default_factory=lambda: dict(DEFAULT_PERSISTENCE))

@@ -5,9 +5,16 @@ from __future__ import annotations
 import random
 
 from skinnerlab.errors import SkinnerlabError, did_you_mean
-from skinnerlab.parameters import RandomParameters, ScriptParameters, SubjectParameters
+from skinnerlab.parameters import (
+    PredictorsParameters,
+    RandomParameters,
+    ScriptParameters,
+    SkinnerbotParameters,
+    SubjectParameters,
+)
 from skinnerlab.subjects.random import RandomSubject
 from skinnerlab.subjects.script import ScriptError, ScriptSubject
+from skinnerlab.subjects.skinnerbot import Skinnerbot, levels_from_text
 from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
 
 __all__ = [
@@ -17,6 +24,7 @@ __all__ = [
     "RandomSubject",
     "ScriptError",
     "ScriptSubject",
+    "Skinnerbot",
     "Subject",
     "SubjectContext",
     "create_subject",
@@ -36,6 +44,12 @@ def create_subject(parameters: SubjectParameters, context: SubjectContext, rng: 
         return RandomSubject(context, rng)
     if isinstance(parameters, ScriptParameters):
         return ScriptSubject(context, rng, parameters.actions, parameters.then)
+    if isinstance(parameters, SkinnerbotParameters):
+        return Skinnerbot(context, rng, parameters)
+    if isinstance(parameters, PredictorsParameters):
+        return Skinnerbot(
+            context, rng, parameters, fixed=parameters.predictors, levels=levels_from_text(parameters.levels)
+        )
     kind = getattr(parameters, "kind", str(parameters))
     if kind in SUBJECT_KINDS:
         raise UnavailableSubjectError(

@@ -1,0 +1,61 @@
+"""A live predictor of the learner: the rule, its counts since creation or the last reset, and
+the recent window the nonstationarity detector watches (§2.1.2, §2.6)."""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.language.predictor import Predictor
+from skinnerlab.records import PredictorRecord
+from skinnerlab.subjects.skinnerbot.merit import demerit, merit
+from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
+
+__all__ = ["LivePredictor"]
+
+
+@dataclass(eq=False, slots=True)
+class LivePredictor:
+    """One predictor in use: ``reinforcer ← conjunction``, with its own application counts (Amb-9)."""
+
+    id: int
+    reinforcer: ReinforcerState
+    conjunction: Conjunction
+    created: int
+    window_size: int = 10
+    applications: int = 0
+    successes: int = 0
+    recent: deque[bool] = field(init=False)
+    alive: bool = True
+
+    def __post_init__(self) -> None:
+        self.recent = deque(maxlen=self.window_size)
+
+    @property
+    def rule(self) -> Predictor:
+        """The predictor in the paper's notation, with its identifier."""
+        return Predictor(self.reinforcer.predicate, self.conjunction, identifier=self.id)
+
+    @property
+    def merit(self) -> float:
+        return merit(self.successes, self.applications)
+
+    @property
+    def demerit(self) -> float:
+        return demerit(self.successes, self.applications)
+
+    def record(self, t: int, event: str, reason: str = "") -> PredictorRecord:
+        """A trace record of this predictor now."""
+        return PredictorRecord.model_construct(
+            t=t,
+            event=event,
+            id=self.id,
+            text=str(Predictor(self.reinforcer.predicate, self.conjunction)),
+            consequent=str(self.reinforcer.predicate),
+            applications=self.applications,
+            successes=self.successes,
+            merit=round(self.merit, 6),
+            demerit=round(self.demerit, 6),
+            reason=reason,
+        )

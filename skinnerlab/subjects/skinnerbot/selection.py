@@ -1,0 +1,210 @@
+"""Action selection (§2.5): find predictors the subject can satisfy by acting now, best reinforcer first.
+
+A predictor applies when every term holds, or can be made to hold, with one action now; a goal of
+the chain is preferred by its level (water before the pump before the light, A23). Terms are
+aligned at an evaluation time ``T+d`` for ``d = 0 .. lookahead``: with ``d = 1`` the action taken
+now fills a ``:prev`` slot, and with ``d = 2`` one further ``GOTO`` may be planned, as the shuttling
+of Figure 5 (steps 2981-2982) requires (model-spec.md §5, Amb-12). Terms about steps after now are
+checked against working memory at decision time (a state true now is taken to persist), except the
+subject's place, which follows its moves. ``CAN`` goals are pursued only when a predictor of
+another goal is blocked because its action is not available here (§2.5, A22): the request is
+marked ``[req by N]``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.language.predicate import Predicate
+from skinnerlab.language.term import TemporalTag
+from skinnerlab.subjects.skinnerbot.working_memory import WorkingMemory
+
+__all__ = ["Candidate", "Planner", "Rule"]
+
+_ACTION, _PLACE, _SENSE = 0, 1, 2
+_OFFSET = {TemporalTag.NOW: 0, TemporalTag.PREV: -1, TemporalTag.FUT: 1}
+_STAY = Predicate("STAY", "here")  # placeholder: any action that does not move the subject
+_FREE = Predicate("FREE", "any")  # placeholder: no action needed, the terms hold whatever it does
+
+
+@dataclass(eq=False, slots=True)
+class Rule:
+    """What selection needs of a predictor: its id, goal, level, merit and conjunction."""
+
+    id: int
+    goal: Predicate
+    level: int
+    merit: float
+    conjunction: Conjunction
+
+
+class Candidate(NamedTuple):
+    """An action a predictor asks for, with what ranks it."""
+
+    action: Predicate
+    rule: Rule
+    level: int
+    requested_by: Rule | None
+    ahead: int
+
+
+class Planner:
+    """Decides, for one predictor and the present step, which action (if any) it asks for."""
+
+    def __init__(self, actions: Iterable[Predicate], lookahead: int, move: str = "GOTO", place: str = "AT") -> None:
+        self.actions = frozenset(actions)
+        self.lookahead = lookahead
+        self.move = move
+        self.place = place
+        self._compiled: dict[Conjunction, tuple[tuple[Predicate, TemporalTag, int], ...]] = {}
+        self._needed: dict[Conjunction, frozenset[Predicate]] = {}
+
+    def _terms(self, conjunction: Conjunction) -> tuple[tuple[Predicate, TemporalTag, int], ...]:
+        compiled = self._compiled.get(conjunction)
+        if compiled is None:
+            self._compile(conjunction)
+            compiled = self._compiled[conjunction]
+        return compiled
+
+    def needed_now(self, conjunction: Conjunction) -> frozenset[Predicate]:
+        """Stimuli the predictor needs true now, at any alignment (a ``:now`` or ``:fut`` stimulus
+        term refers to now or, in look-ahead, to a step for which the present is assumed): a quick
+        test that rejects most predictors before planning."""
+        needed = self._needed.get(conjunction)
+        if needed is None:
+            self._compile(conjunction)
+            needed = self._needed[conjunction]
+        return needed
+
+    def _compile(self, conjunction: Conjunction) -> None:
+        compiled = self._compiled[conjunction] = tuple(
+            (
+                term.predicate,
+                term.tag,
+                _ACTION
+                if term.predicate in self.actions or term.predicate.name == self.move
+                else _PLACE
+                if term.predicate.name == self.place
+                else _SENSE,
+            )
+            for term in conjunction.terms
+        )
+        self._needed[conjunction] = frozenset(
+            predicate
+            for predicate, tag, kind in compiled
+            if kind == _SENSE and tag in (TemporalTag.NOW, TemporalTag.FUT)
+        )
+
+    def plan(
+        self, conjunction: Conjunction, memory: WorkingMemory, here: str, available: frozenset[Predicate]
+    ) -> tuple[Predicate | None, Predicate | None, int]:
+        """``(action, blocked, d)``: the available action the predictor asks for at the smallest
+        alignment ``d``, or else the unavailable action that blocks it (an impasse), or neither.
+
+        A predictor that already holds without any action asks for nothing.
+        """
+        now = memory.at(0)
+        if not self.needed_now(conjunction) <= now:
+            return None, None, 0
+        terms = self._terms(conjunction)
+        blocked: Predicate | None = None
+        for d in range(self.lookahead + 1):
+            action = self._solve(terms, d, memory, now, here)
+            if action is None:
+                continue
+            if action is _FREE:
+                if d == 0:
+                    return None, None, 0  # satisfied already: it fires whatever the subject does
+                continue
+            if action is _STAY:
+                stay = Predicate(self.move, here)
+                if stay in available:
+                    return stay, None, d
+                still = next((a for a in sorted(available) if a.name != self.move), None)
+                if still is not None:
+                    return still, None, d
+                continue
+            if action in available:
+                return action, None, d
+            if blocked is None:
+                blocked = action
+        return None, blocked, 0
+
+    def _solve(
+        self,
+        terms: Sequence[tuple[Predicate, TemporalTag, int]],
+        d: int,
+        memory: WorkingMemory,
+        now: frozenset[Predicate],
+        here: str,
+    ) -> Predicate | None:
+        """The action now that makes every term hold at ``T+d``: ``_STAY`` if it must not move,
+        ``_FREE`` if no action is needed, None if none will do."""
+        act_now: Predicate | None = None
+        act_next: Predicate | None = None
+        place_next: str | None = None
+        place_after: str | None = None
+        for predicate, tag, kind in terms:
+            if tag is TemporalTag.PAST:
+                # true at some step before T+d: remembered, or made true now (action) or at T+1 (place)
+                if memory.age_of(predicate, since=1 if kind == _ACTION else max(0, 1 - d)) is not None:
+                    continue
+                if kind == _ACTION and d >= 1:
+                    if act_now is not None and act_now is not predicate:
+                        return None
+                    act_now = predicate
+                elif kind == _PLACE and d >= 2:
+                    if place_next is not None and place_next != predicate.argument:
+                        return None
+                    place_next = str(predicate.argument)
+                else:
+                    return None
+                continue
+            j = d + _OFFSET[tag]
+            if j < 0:
+                if not memory.retrievable(predicate, -j):
+                    return None
+            elif j == 0:
+                if kind == _ACTION:
+                    if act_now is not None and act_now is not predicate:
+                        return None
+                    act_now = predicate
+                elif predicate not in now:
+                    return None
+            elif j == 1:
+                if kind == _ACTION:
+                    if predicate.name != self.move or (act_next is not None and act_next is not predicate):
+                        return None
+                    act_next = predicate
+                elif kind == _PLACE:
+                    if place_next is not None and place_next != predicate.argument:
+                        return None
+                    place_next = str(predicate.argument)
+                elif predicate not in now:
+                    return None
+            elif j == 2 and kind == _PLACE:
+                if place_after is not None and place_after != predicate.argument:
+                    return None
+                place_after = str(predicate.argument)
+            elif j == 2 and kind == _SENSE and predicate in now:
+                continue
+            else:
+                return None
+        if act_next is not None and place_after is not None and act_next.argument != place_after:
+            return None
+        if place_next is not None:
+            if act_now is None:
+                act_now = _STAY if place_next == here else Predicate(self.move, place_next)
+            elif act_now.name == self.move:
+                if act_now.argument != place_next:
+                    return None
+            elif place_next != here:
+                return None
+        if act_now is None:
+            if act_next is not None or place_after is not None:
+                return None  # only later steps would need an action: nothing to do now
+            return _FREE
+        return act_now
