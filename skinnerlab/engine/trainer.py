@@ -61,6 +61,7 @@ class Trainer:
         self.progress: _StageProgress | None = None
         self._plans: dict[tuple, TrialPlan] = {}
         self._reinforcer_names = {str(p): p for p in protocol.box.reinforcers}
+        self._stage_effects_from = 0  # where this step's assignments by the stage in progress begin
 
     # -- what the engine reads each step --------------------------------------------------------
 
@@ -85,7 +86,9 @@ class Trainer:
 
     def begin(self, situation: Situation, assignments: list[tuple[str, str]]) -> None:
         """Start the first stage (and its first trial) before step 0."""
+        self._stage_effects_from = len(assignments)
         self._start_stage(0, 0, situation, assignments)
+        self._filtered([], assignments)
 
     def end_of_step(
         self, t: int, situation: Situation, assignments: list[tuple[str, str]], received: int
@@ -95,6 +98,7 @@ class Trainer:
         if progress is None:
             return []
         records: list[Record] = []
+        self._stage_effects_from = len(assignments)
         progress.steps += 1
         progress.reinforcers += received
         if self.trial is not None:
@@ -102,9 +106,9 @@ class Trainer:
                 records.append(self._end_trial(t))
                 if self._stage_over_after_trial(t, situation, assignments, records):
                     return self._filtered(records, assignments)
-        elif progress.stage.trial is not None:
-            self.iti_remaining -= 1
-            if self.iti_remaining <= 0:
+        else:  # between trials; the interval also runs on through a stage without trials
+            self.iti_remaining = max(self.iti_remaining - 1, 0)
+            if self.iti_remaining <= 0 and progress.stage.trial is not None and not self._out_of_steps(progress):
                 self._start_trial(t + 1, situation, assignments)
         if progress.free_in is not None:
             progress.free_in -= 1
@@ -120,13 +124,18 @@ class Trainer:
         return self._filtered(records, assignments)
 
     def abort(self, t: int, reason: str) -> list[Record]:
-        """End the run now (interrupted, out of steps): the open trial and stage get their records."""
+        """End the run now (interrupted, out of steps): the open trial and stage get their records.
+
+        ``t`` is the last step that ran; a trial or stage that was due to start after it (on the
+        step the run did not reach) never ran, so it gets no record.
+        """
         records: list[Record] = []
         if self.progress is None:
             return records
-        if self.trial is not None:
+        if self.trial is not None and self.trial.start <= t:
             records.append(self._end_trial(t))
-        records.append(self._stage_record(t, reason))
+        if self.progress.start <= t:
+            records.append(self._stage_record(t, reason))
         self.progress = None
         self.finished = True
         return records
@@ -218,14 +227,22 @@ class Trainer:
         if reason is not None:
             records.append(self._end_stage(t, reason, situation, assignments))
             return True
-        if self.iti_remaining <= 0:
+        if self.iti_remaining <= 0 and not self._out_of_steps(progress):
             self._start_trial(t + 1, situation, assignments)
         return False
+
+    @staticmethod
+    def _out_of_steps(progress: _StageProgress) -> bool:
+        """Whether the stage's step limit is reached (it ends this step: start no trial in it)."""
+        steps = progress.stage.steps
+        return steps is not None and progress.steps >= steps
 
     def _end_stage(self, t: int, reason: str, situation: Situation, assignments: list[tuple[str, str]]) -> StageRecord:
         progress = self.progress
         assert progress is not None
         record = self._stage_record(t, reason)
+        self._filtered([], assignments)  # this step's effects so far belong to the ending stage
+        self._stage_effects_from = len(assignments)
         self.stages_completed += 1
         if reason == "regress":
             target = progress.stage.regress.to  # type: ignore[union-attr]
@@ -276,8 +293,14 @@ class Trainer:
             self._start_trial(start, situation, assignments)
 
     def _filtered(self, records: list[Record], assignments: list[tuple[str, str]]) -> list[Record]:
-        """Drop assignments to devices the current stage withholds (extinction)."""
+        """Drop assignments to devices the current stage withholds (extinction).
+
+        Only the assignments made since the current stage began are judged by its extinction: on
+        the step a stage ends, the effects before the change belong to the stage that ended.
+        """
         progress = self.progress
         if progress is not None and progress.withheld_devices:
-            assignments[:] = [a for a in assignments if a[0] not in progress.withheld_devices]
+            start = self._stage_effects_from
+            withheld = progress.withheld_devices
+            assignments[start:] = [a for a in assignments[start:] if a[0] not in withheld]
         return records

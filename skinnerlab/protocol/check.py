@@ -304,6 +304,8 @@ def _check_reachability(trial: Trial, loc: Loc) -> Iterator[Finding]:
                 (*loc, "phases", name), f"phase '{name}' can never be reached from '{trial.start_phase}'", True
             )
     for name in [phase for phase in phases if phase in reached]:
+        if trial.max_steps is not None:
+            continue  # the trial's step limit ends it from any phase
         if not edges[name]:
             yield Finding(
                 (*loc, "phases", name),
