@@ -1,0 +1,303 @@
+"""Turn a trace into the paper's tables (Figures 4-6) and a per-stage summary, as plain text.
+
+Pure functions of a :class:`~skinnerlab.trace.reader.Trace`: no files, no terminal, no colour, so
+the command line prints them and the tests compare them with the paper line for line.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from collections.abc import Sequence
+from typing import Any
+
+from skinnerlab.errors import TraceError
+from skinnerlab.records import PredictorRecord, StepRecord, TrialRecord
+from skinnerlab.trace.reader import Trace
+
+__all__ = [
+    "accuracy",
+    "figure5",
+    "figure6",
+    "initial_devices",
+    "predictors_alive",
+    "predictors_table",
+    "select_steps",
+    "summary",
+    "summary_table",
+]
+
+LAST_TRIALS = 20
+"""``accuracy_last_20`` looks at this many of a stage's last trials."""
+
+
+def select_steps(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None) -> list[StepRecord]:
+    """The steps of one trial (with the inter-trial steps before it), or of an inclusive range of steps.
+
+    With neither, the last trial that ended (or, before any did, the trial in progress).
+    """
+    if trial is not None and steps is not None:
+        raise TraceError("give a trial or a range of steps, not both")
+    if not trace.steps:
+        raise TraceError(f"{trace.path} has no steps")
+    if steps is not None:
+        first, last = steps
+        if first > last:
+            raise TraceError(f"the range of steps {first}:{last} is empty (the first step comes after the last)")
+        chosen = [step for step in trace.steps if first <= step.t <= last]
+        if not chosen:
+            raise TraceError(
+                f"no steps in {first}:{last}: the trace has steps {trace.steps[0].t} to {trace.steps[-1].t}"
+            )
+        return chosen
+    if trial is None:
+        trial = trace.trials[-1].trial if trace.trials else trace.steps[-1].trial
+    chosen = [step for step in trace.steps if step.trial == trial]
+    if not chosen:
+        numbers = [step.trial for step in trace.steps]
+        raise TraceError(f"no trial {trial} in this trace: its trials run from {min(numbers)} to {max(numbers)}")
+    return chosen
+
+
+def initial_devices(trace: Trace) -> dict[str, str]:
+    """Each device's initial state: ``metadata["run"]["devices_initial"]`` (a JSON object string).
+
+    A device it does not name (or all of them, when it is missing or unreadable) takes its state
+    at the trace's first step instead.
+    """
+    initial = dict(trace.steps[0].devices) if trace.steps else {}
+    text = trace.run_metadata.get("devices_initial")
+    if text is not None:
+        try:
+            value = json.loads(text)
+        except ValueError:
+            value = None
+        if isinstance(value, dict):
+            initial.update((name, state) for name, state in value.items() if isinstance(state, str))
+    return initial
+
+
+def step_line(step: StepRecord) -> str:
+    """One step in Figure 5 notation: ``2987: CAN(...) SEE(switch1) AT(port-loc) -44-> GOTO(sw2-loc) [req by 211]``."""
+    arrow = f"-{'C' if step.predictor is None else step.predictor}->"
+    line = " ".join([f"{step.t}:", *step.internal, *step.percepts, arrow, step.action or "(none)"])
+    if step.requested_by is not None:
+        line += f" [req by {step.requested_by}]"
+    return line
+
+
+def figure5(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None) -> str:
+    """The paper's Figure 5: one line per step, and under it the devices not in their initial state."""
+    initial = initial_devices(trace)
+    lines = []
+    for step in select_steps(trace, trial=trial, steps=steps):
+        lines.append(step_line(step))
+        changed = [f"{name}: {state}" for name, state in step.devices.items() if initial.get(name) != state]
+        if changed:
+            lines.append("  " + "  ".join(changed))
+    return "\n".join(lines)
+
+
+def figure6(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None) -> str:
+    """The paper's Figure 6: the predictors applied in those steps, in the order first applied."""
+    applied: dict[int, None] = {}
+    for step in select_steps(trace, trial=trial, steps=steps):
+        for number in (step.predictor, step.requested_by):
+            if number is not None:
+                applied.setdefault(number)
+    if not applied:
+        return "(no predictors applied)"
+    texts: dict[int, str] = {}
+    for record in trace.predictors:  # the latest created/snapshot text wins; a deleted one only if nothing else
+        if record.event != "deleted" or record.id not in texts:
+            texts[record.id] = record.text
+    return "\n".join(f"{number}: {texts.get(number, '(unknown predictor)')}" for number in applied)
+
+
+def predictors_alive(trace: Trace, *, at: int | None = None) -> list[PredictorRecord]:
+    """The predictors created and not deleted by step ``at`` (default: the end), in order of creation.
+
+    Each is its latest record at or before ``at``, so it carries the latest counts known then.
+    """
+    alive: dict[int, PredictorRecord] = {}
+    for record in trace.predictors:
+        if at is not None and record.t > at:
+            break
+        if record.event == "deleted":
+            alive.pop(record.id, None)
+        else:
+            alive[record.id] = record
+    return list(alive.values())
+
+
+def predictors_table(trace: Trace, *, at: int | None = None) -> str:
+    """Figure 4 style: the predictors alive at ``at``, grouped by consequent, with their counts, aligned."""
+    alive = predictors_alive(trace, at=at)
+    if not alive:
+        return "(no predictors alive)" if at is None else f"(no predictors alive at step {at})"
+    order: dict[str, int] = {}
+    for record in trace.predictors:
+        if record.event == "created":
+            order.setdefault(record.consequent, len(order))
+    groups: dict[str, list[PredictorRecord]] = {}
+    for record in sorted(alive, key=lambda r: order.get(r.consequent, len(order))):
+        groups.setdefault(record.consequent, []).append(record)
+
+    header = ["id", "predictor", "applications", "successes", "merit", "demerit"]
+    rows = {r.id: _predictor_row(r) for r in alive}
+    widths = [max(len(row[column]) for row in [header, *rows.values()]) for column in range(len(header))]
+
+    def format_row(row: Sequence[str]) -> str:
+        cells = [row[0].rjust(widths[0]), row[1].ljust(widths[1])]
+        cells += [cell.rjust(width) for cell, width in zip(row[2:], widths[2:], strict=True)]
+        return "  " + "  ".join(cells)
+
+    lines = [format_row(header)]
+    for consequent, records in groups.items():
+        lines.append(consequent)
+        lines.extend(format_row(rows[r.id]) for r in records)
+    return "\n".join(lines)
+
+
+def _predictor_row(record: PredictorRecord) -> list[str]:
+    """The cells of one predictor in the table: id, text, counts, merit and demerit."""
+    return [
+        str(record.id),
+        record.text,
+        str(record.applications),
+        str(record.successes),
+        f"{record.merit:.3f}",
+        f"{record.demerit:.3f}",
+    ]
+
+
+def accuracy(trials: Sequence[TrialRecord]) -> float | None:
+    """Correct / (correct + incorrect) over these trials; None when none was correct or incorrect."""
+    outcomes = Counter(trial.outcome for trial in trials)
+    judged = outcomes["correct"] + outcomes["incorrect"]
+    return outcomes["correct"] / judged if judged else None
+
+
+def _ratio(correct: int, incorrect: int) -> float | None:
+    """Correct / (correct + incorrect), or None when both are zero."""
+    return correct / (correct + incorrect) if correct + incorrect else None
+
+
+def summary(trace: Trace) -> dict[str, Any]:
+    """The run in figures: identity, and per stage trials, steps, reinforcers, outcomes and accuracy.
+
+    A stage still running when the trace ends (a killed run) is counted from its trial and step records.
+    """
+    run = trace.run_metadata
+    seed_text = run.get("seed")
+    try:
+        seed = int(seed_text) if seed_text is not None else None
+    except ValueError:
+        seed = None
+    stages: list[dict[str, Any]] = []
+    for stage in trace.stages:
+        trials = [trial for trial in trace.trials if trial.stage == stage.stage and stage.start <= trial.t <= stage.t]
+        stages.append(
+            {
+                "name": stage.stage,
+                "reason": stage.reason,
+                "trials": stage.trials,
+                "steps": stage.steps,
+                "reinforcers": stage.reinforcers,
+                "correct": stage.correct,
+                "incorrect": stage.incorrect,
+                "omissions": stage.omissions,
+                "accuracy": _ratio(stage.correct, stage.incorrect),
+                "accuracy_last_20": accuracy(trials[-LAST_TRIALS:]),
+            }
+        )
+    stages.extend(_running_stages(trace))
+    created = [record for record in trace.predictors if record.event == "created"]
+    return {
+        "protocol": run.get("protocol"),
+        "seed": seed,
+        "subject": run.get("subject"),
+        "complete": trace.complete,
+        "steps": trace.run.steps if trace.run is not None else len(trace.steps),
+        "stages": stages,
+        "predictors_created": {
+            "total": len(created),
+            "by_consequent": dict(Counter(record.consequent for record in created)),
+        },
+        "predictors_final": [record.text for record in predictors_alive(trace)],
+    }
+
+
+def _running_stages(trace: Trace) -> list[dict[str, Any]]:
+    """Entries for the steps after the last StageRecord: a stage that had not ended when the trace did."""
+    last_end = trace.stages[-1].t if trace.stages else -1
+    tail = [step for step in trace.steps if step.t > last_end]
+    runs: list[list[StepRecord]] = []
+    for step in tail:
+        if runs and runs[-1][-1].stage == step.stage:
+            runs[-1].append(step)
+        else:
+            runs.append([step])
+    entries = []
+    for steps in runs:
+        name, first, last = steps[0].stage, steps[0].t, steps[-1].t
+        trials = [trial for trial in trace.trials if trial.stage == name and first <= trial.t <= last]
+        outcomes = Counter(trial.outcome for trial in trials)
+        entries.append(
+            {
+                "name": name,
+                "reason": "running",
+                "trials": len(trials),
+                "steps": len(steps),
+                "reinforcers": sum(len(step.received) for step in steps),
+                "correct": outcomes["correct"],
+                "incorrect": outcomes["incorrect"],
+                "omissions": outcomes["omission"],
+                "accuracy": accuracy(trials),
+                "accuracy_last_20": accuracy(trials[-LAST_TRIALS:]),
+            }
+        )
+    return entries
+
+
+def _fraction(value: float | None) -> str:
+    """An accuracy to three decimals, or ``-`` when there is none."""
+    return "-" if value is None else f"{value:.3f}"
+
+
+def summary_table(summary: dict[str, Any]) -> str:
+    """The summary as plain aligned text: a line on the run, one row per stage, a line on predictors."""
+    identity = [
+        f"protocol {summary.get('protocol') or '?'}",
+        f"seed {summary.get('seed') if summary.get('seed') is not None else '?'}",
+        f"subject {summary.get('subject') or '?'}",
+        f"steps {summary.get('steps', 0)}",
+        "complete" if summary.get("complete") else "incomplete",
+    ]
+    lines = ["   ".join(identity)]
+    header = ["stage", "ended", "trials", "steps", "reinforcers", "correct", "incorrect", "omissions", "accuracy"]
+    header.append(f"last {LAST_TRIALS}")
+    rows = [
+        [
+            str(stage["name"]),
+            str(stage.get("reason") or ""),
+            *(str(stage[key]) for key in ("trials", "steps", "reinforcers", "correct", "incorrect", "omissions")),
+            _fraction(stage["accuracy"]),
+            _fraction(stage["accuracy_last_20"]),
+        ]
+        for stage in summary.get("stages", [])
+    ]
+    if rows:
+        widths = [max(len(row[column]) for row in [header, *rows]) for column in range(len(header))]
+        for row in [header, *rows]:
+            cells = [row[0].ljust(widths[0]), row[1].ljust(widths[1])]
+            cells += [cell.rjust(width) for cell, width in zip(row[2:], widths[2:], strict=True)]
+            lines.append("  ".join(cells))
+    else:
+        lines.append("(no stages)")
+    created = summary.get("predictors_created", {"total": 0, "by_consequent": {}})
+    by_consequent = ", ".join(f"{name} {count}" for name, count in created["by_consequent"].items())
+    final = len(summary.get("predictors_final", []))
+    detail = f" ({by_consequent})" if by_consequent else ""
+    lines.append(f"predictors: {created['total']} created{detail}, {final} alive at the end")
+    return "\n".join(lines)

@@ -1,0 +1,202 @@
+"""Write a run's records to an MCAP trace: one JSON channel (with its JSON Schema) per record type.
+
+The file is self-describing for Foxglove and the ``mcap`` CLI, and deterministic: the same records
+and metadata give the same bytes (no wall-clock anywhere; one simulated step is one second of log
+time). Metadata and attachments are written first, outside chunks, so they survive a crash.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from types import TracebackType
+from typing import IO, cast
+
+from mcap.well_known import MessageEncoding, SchemaEncoding
+from mcap.writer import CompressionType, Writer
+
+from skinnerlab.errors import TraceError
+from skinnerlab.records import RECORD_TYPES, Record
+
+__all__ = ["NS_PER_STEP", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
+
+NS_PER_STEP = 1_000_000_000
+"""Log time of step ``t`` is ``t * NS_PER_STEP`` nanoseconds: one simulated step is one second."""
+
+SCHEMA_PREFIX = "skinnerlab."
+"""Schema names are ``skinnerlab.<RecordClass>``."""
+
+
+def library_name() -> str:
+    """The MCAP header's library string, ``skinnerlab <version>``."""
+    from skinnerlab import __version__  # deferred: skinnerlab/__init__ may import this package one day
+
+    return f"skinnerlab {__version__}"
+
+
+def schema_bytes(cls: type[Record]) -> bytes:
+    """The JSON Schema of a record type as deterministic bytes (sorted keys, compact)."""
+    return json.dumps(cls.model_json_schema(), sort_keys=True, separators=(",", ":")).encode()
+
+
+class TraceWriter:
+    """Append records to a new MCAP trace; use as a context manager (``close()`` finishes the file).
+
+    ``metadata`` maps a record name to string key/values (the engine writes ``run`` with protocol,
+    seed, subject and ``devices_initial``); ``attachments`` are ``(name, media_type, data)``.
+    Records must come in nondecreasing ``t``. Without ``overwrite`` an existing file is an error.
+    ``count`` is the number of records written so far.
+    """
+
+    def __init__(
+        self,
+        path: Path,
+        *,
+        metadata: Mapping[str, Mapping[str, str]],
+        attachments: Sequence[tuple[str, str, bytes]] = (),
+        overwrite: bool = False,
+        chunk_size: int = 256 * 1024,
+    ) -> None:
+        self.path = Path(path)
+        _check_metadata(metadata)
+        self._stream = _open(self.path, overwrite)
+        self._closed = False
+        try:
+            self._writer = Writer(
+                cast("IO[bytes]", self._stream),
+                chunk_size=chunk_size,
+                compression=CompressionType.ZSTD,
+                enable_data_crcs=True,  # lets the reader notice damaged metadata or attachments
+            )
+            self._writer.start(profile="", library=library_name())
+            for name in sorted(metadata):
+                values = metadata[name]
+                self._writer.add_metadata(name, {key: values[key] for key in sorted(values)})
+            for name, media_type, data in attachments:
+                self._writer.add_attachment(create_time=0, log_time=0, name=name, media_type=media_type, data=data)
+            self._channels: dict[type[Record], int] = {}
+            self._sequences: dict[type[Record], int] = {}
+            for cls in RECORD_TYPES:
+                schema_id = self._writer.register_schema(
+                    name=SCHEMA_PREFIX + cls.__name__, encoding=SchemaEncoding.JSONSchema, data=schema_bytes(cls)
+                )
+                self._channels[cls] = self._writer.register_channel(
+                    topic=cls.topic, message_encoding=MessageEncoding.JSON, schema_id=schema_id
+                )
+                self._sequences[cls] = 0
+        except BaseException:
+            self._stream.close()
+            raise
+        self._last_t = 0
+        self.count = 0
+
+    def write(self, record: Record) -> None:
+        """Append one record at log time ``record.t`` seconds; ``t`` must not go backwards."""
+        if self._closed:
+            raise ValueError(f"{self.path}: the trace is closed")
+        cls = type(record)
+        channel = self._channels.get(cls)
+        if channel is None:
+            raise TypeError(f"not a record type of the trace: {cls.__name__}")
+        t = record.t
+        if t < 0:
+            raise ValueError(f"a record's t cannot be negative: {cls.__name__} at t={t}")
+        if t < self._last_t:
+            raise ValueError(f"records must come in nondecreasing t: {cls.__name__} at t={t} after t={self._last_t}")
+        self._last_t = t
+        ns = t * NS_PER_STEP
+        sequence = self._sequences[cls]
+        self._sequences[cls] = sequence + 1
+        self._writer.add_message(
+            channel_id=channel,
+            log_time=ns,
+            publish_time=ns,
+            data=record.__pydantic_serializer__.to_json(record),
+            sequence=sequence,
+        )
+        self.count += 1
+
+    def write_all(self, records: Sequence[Record]) -> None:
+        """Append several records in order."""
+        for record in records:
+            self.write(record)
+
+    def close(self) -> None:
+        """Write the summary and footer and close the file; calling it again does nothing."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._writer.finish()
+        finally:
+            self._stream.close()
+
+    @property
+    def closed(self) -> bool:
+        """Whether ``close()`` has been called."""
+        return self._closed
+
+    def __enter__(self) -> TraceWriter:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, traceback: TracebackType | None
+    ) -> None:
+        # Finish the file even when the run failed: it is then readable, just not complete.
+        self.close()
+
+
+def _check_metadata(metadata: Mapping[str, Mapping[str, str]]) -> None:
+    """Reject metadata that MCAP cannot store: every name, key and value must be a string."""
+    for name, values in metadata.items():
+        if not isinstance(name, str):
+            raise TypeError(f"metadata names must be strings, not {name!r}")
+        for key, value in values.items():
+            if not isinstance(key, str) or not isinstance(value, str):
+                raise TypeError(
+                    f"metadata {name!r}: keys and values must be strings (JSON-encode the rest), not {key!r}: {value!r}"
+                )
+
+
+class _DirectFile:
+    """An unbuffered binary file that is not a ``RawIOBase``, so ``mcap.Writer`` does not buffer it.
+
+    The writer hands over whole records (header, metadata, a finished chunk with its indexes), so
+    each reaches the operating system at once: a killed run loses at most the chunk being built.
+    """
+
+    def __init__(self, raw: IO[bytes]) -> None:
+        self._raw = raw
+
+    def write(self, data: bytes) -> int:
+        """Write all of ``data`` (a raw write may take only part of it)."""
+        view = memoryview(data)
+        while view:
+            written = self._raw.write(view)
+            view = view[written or 0 :]
+        return len(data)
+
+    def tell(self) -> int:
+        """The current position in the file."""
+        return self._raw.tell()
+
+    def flush(self) -> None:
+        """Nothing is buffered here; kept for the file protocol."""
+
+    def close(self) -> None:
+        """Close the file."""
+        self._raw.close()
+
+
+def _open(path: Path, overwrite: bool) -> _DirectFile:
+    """Open ``path`` for writing, creating its directory; exclusively unless ``overwrite``."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return _DirectFile(path.open("wb" if overwrite else "xb", buffering=0))
+    except FileExistsError:
+        raise TraceError(f"{path} already exists; pass --force to overwrite it or choose another --out") from None
+    except IsADirectoryError:
+        raise TraceError(f"{path} is a directory") from None
+    except OSError as error:
+        raise TraceError(f"cannot write {path}: {error.strerror or error}") from None
