@@ -61,7 +61,7 @@ class Deletion(_Parameters):
         0.05, description="Rule 3: a strict-subset predictor whose merit is within this of ours replaces us."
     )
     subset_min_applications: PositiveInt = Field(
-        10, description="Rule 3: the subset predictor needs this many applications first."
+        10, description="Rule 3: both predictors need this many applications first."
     )
 
 
@@ -103,6 +103,18 @@ class SkinnerbotParameters(_Parameters):
         1.0, description="'Best' conjunctions lie this many standard deviations above the mean (§2.3)."
     )
     picks_on_tie: PositiveInt = Field(2, description="Candidates made predictors on a tie (§2.6: two).")
+    best_pools: Literal["one", "separate", "predicates"] = Field(
+        "predicates",
+        description="How the pools of §2.3 are judged: 'predicates' judges single terms among single terms "
+        "and joins a best predicate in every temporal form that held (PRESS(x) and PRESS(x):past); "
+        "'separate' joins only the best terms themselves; 'one' judges terms and conjunctions together "
+        "over the whole table.",
+    )
+    grow_on: Literal["every-reward", "trigger"] = Field(
+        "trigger",
+        description="Grow new conjunctions at every receipt of the reinforcer (Amb-7), or only when a "
+        "predictor would be created (an unexpected reward or a false alarm since the last one).",
+    )
     stimulus_counting: Literal["onset", "presence"] = Field(
         "onset", description="A stimulus reinforcer counts as received at its onset, or on every step it is present."
     )

@@ -130,7 +130,7 @@ def _overridden(loc: Sequence[str | int], overrides: Iterable[Override], data: d
         if in_list or (isinstance(node, dict) and part in node):
             present.append(str(part))
             node = node[part]
-    for override in overrides:
+    for override in reversed(list(overrides)):  # the last override that set a value owns it
         resolved: list[str] = []
         node = data
         for part in override.path:

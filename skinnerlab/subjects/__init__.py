@@ -27,6 +27,7 @@ __all__ = [
     "Skinnerbot",
     "Subject",
     "SubjectContext",
+    "UnavailableSubjectError",
     "create_subject",
 ]
 
@@ -51,8 +52,4 @@ def create_subject(parameters: SubjectParameters, context: SubjectContext, rng: 
             context, rng, parameters, fixed=parameters.predictors, levels=levels_from_text(parameters.levels)
         )
     kind = getattr(parameters, "kind", str(parameters))
-    if kind in SUBJECT_KINDS:
-        raise UnavailableSubjectError(
-            f"the {kind} subject is not implemented yet; run with --subject random or --subject script"
-        )
     raise UnavailableSubjectError(f"unknown subject '{kind}'" + did_you_mean(kind, SUBJECT_KINDS))

@@ -335,7 +335,8 @@ class Skinnerbot(Subject):
                 ):
                     self._delete(predictor, t, "rule 2: displaced by a better predictor")
         for predictor in list(successful):
-            if not predictor.alive:
+            # Rule 3 needs confidence that the two are equivalent: enough trials of both (§2.6).
+            if not predictor.alive or predictor.applications < rules.subset_min_applications:
                 continue
             for other in state.predictors:
                 if (
@@ -347,9 +348,11 @@ class Skinnerbot(Subject):
                     self._delete(predictor, t, f"rule 3: predictor {other.id} does as well with fewer terms")
                     break
         unexpected = not successful
-        if unexpected or state.false_alarm_since_reward:
+        triggered = unexpected or state.false_alarm_since_reward
+        if triggered:
             # The set of predictors is incomplete or wrong: look for better ones (§2.6).
             self._create(state, satisfied, t, "unexpected reward" if unexpected else "after a false alarm")
+        if triggered or parameters.grow_on == "every-reward":
             self._grow(state, satisfied)
         state.false_alarm_since_reward = False
         for predictor in successful:
@@ -400,7 +403,27 @@ class Skinnerbot(Subject):
             c for c, rate, reward in zip(table, rates, rewards, strict=True) if rate >= rate_bar or reward >= reward_bar
         }
         held = [c for c in satisfied if c in best and state.holds_in_table(c)]
-        singles = [c.terms[0] for c in held if len(c) == 1]
+        if parameters.best_pools in ("separate", "predicates"):
+            count = sum(1 for c in table if len(c) == 1)
+            single_rates, single_rewards = rates[1 : 1 + count], rewards[1 : 1 + count]
+            rate_bar = _mean_plus(single_rates, parameters.best_sd) if count else 0.0
+            reward_bar = _mean_plus(single_rewards, parameters.best_sd) if count else 0.0
+            best_single = {
+                c
+                for c, rate, reward in zip(table[1 : 1 + count], single_rates, single_rewards, strict=True)
+                if rate >= rate_bar or reward >= reward_bar
+            }
+            singles = [c.terms[0] for c in satisfied if c in best_single and state.holds_in_table(c)]
+            if parameters.best_pools == "predicates":
+                # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
+                chosen = {term.predicate for term in singles}
+                singles = [
+                    c.terms[0]
+                    for c in satisfied
+                    if len(c) == 1 and c.terms[0].predicate in chosen and state.holds_in_table(c)
+                ]
+        else:
+            singles = [c.terms[0] for c in held if len(c) == 1]
         for conjunction in held:
             if len(conjunction) >= parameters.max_terms:
                 continue
@@ -409,14 +432,18 @@ class Skinnerbot(Subject):
                     state.add_larger(registry, registry.joined(conjunction, term))
 
     def _acquire_from(self, predictor: LivePredictor, t: int) -> None:
-        """Stimuli in a good predictor's antecedent become conditioned reinforcers (§2.4, Amb-10)."""
+        """Stimuli in a good predictor's antecedent become conditioned reinforcers (§2.4, Amb-10),
+        one level below the goal; a known one moves up when this chain is shorter (A20)."""
         level = predictor.reinforcer.level + 1
         for term in predictor.conjunction:
             predicate = term.predicate
             if predicate.name in (PLACE, *_INTERNAL) or predicate in self.actions or predicate.name == MOVE:
                 continue
-            if predicate not in self.reinforcers:
+            known = self.reinforcers.get(predicate)
+            if known is None:
                 self._acquire(predicate, level, "stimulus", t, f"in predictor {predictor.id}")
+            elif known.level > level:
+                known.level = level  # a shorter chain to a primary reinforcer has been found
 
     # -- acting ---------------------------------------------------------------------------------
 
@@ -437,51 +464,52 @@ class Skinnerbot(Subject):
     def _best(
         self, available: frozenset[Predicate], here: str
     ) -> tuple[Predicate, LivePredictor, LivePredictor | None] | None:
+        """The action of the best applicable predictor: the most basic goal first (A23); within a
+        goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
+        merit, A22), then a direct action before a requested one, then the least look-ahead."""
         memory, plan = self.memory, self.planner.plan
         goals: dict[int, list[ReinforcerState]] = {}
         for state in self.reinforcers.values():
             if state.kind != "can" and state.predictors:
                 goals.setdefault(state.level, []).append(state)
         for level in sorted(goals):
-            direct: list[tuple[int, float, int, Predicate, LivePredictor]] = []
-            blocked: list[tuple[LivePredictor, Predicate]] = []
+            # (-merit, requested?, look-ahead, -helper merit, id, action, predictor, requester)
+            candidates: list[tuple] = []
             for state in goals[level]:
                 for predictor in state.predictors:
                     action, block, ahead = plan(predictor.conjunction, memory, here, available)
                     if action is not None:
-                        direct.append((ahead, -predictor.merit, predictor.id, action, predictor))
+                        rank = -predictor.merit
+                        candidates.append((rank, 0, ahead, rank, predictor.id, action, predictor, None))
                     elif block is not None:
-                        blocked.append((predictor, block))
-            if direct:
-                return (*self._pick(direct), None)
-            requested: list[tuple[int, float, int, Predicate, LivePredictor]] = []
-            requesters: dict[int, LivePredictor] = {}
-            for predictor, action in blocked:
-                goal = Predicate(CAN, action)
-                state = self.reinforcers.get(goal)
-                if state is None:
-                    if not self.learning:
-                        continue
-                    state = self._acquire(goal, level + 1, "can", self._t, f"impasse of predictor {predictor.id}")
-                for helper in state.predictors:
-                    action2, _, ahead = plan(helper.conjunction, memory, here, available)
-                    if action2 is not None:
-                        requested.append((ahead, -helper.merit, helper.id, action2, helper))
-                        requesters.setdefault(helper.id, predictor)
-            if requested:
-                action, helper = self._pick(requested)
-                return action, helper, requesters[helper.id]
+                        candidates.extend(self._requests(predictor, block, level, available, here))
+            if candidates:
+                candidates.sort(key=lambda c: c[:5])
+                first = candidates[0][:4]
+                tied = [c for c in candidates if c[:4] == first]
+                chosen = tied[0] if len(tied) == 1 else tied[self.rng.randrange(len(tied))]
+                return chosen[5], chosen[6], chosen[7]
         return None
 
-    def _pick(
-        self, candidates: list[tuple[int, float, int, Predicate, LivePredictor]]
-    ) -> tuple[Predicate, LivePredictor]:
-        """The candidate with the least look-ahead, then the best merit; ties at random (Amb-13)."""
-        candidates.sort(key=lambda c: (c[0], c[1], c[2]))
-        first = candidates[0]
-        tied = [c for c in candidates if c[0] == first[0] and abs(c[1] - first[1]) < 1e-12]
-        chosen = tied[0] if len(tied) == 1 else tied[self.rng.randrange(len(tied))]
-        return chosen[3], chosen[4]
+    def _requests(
+        self, requester: LivePredictor, action: Predicate, level: int, available: frozenset[Predicate], here: str
+    ) -> list[tuple]:
+        """A blocked predictor requests the CAN goal of its missing action (§2.4-§2.5): the goal's
+        applicable predictors, ranked by the requester's merit. An unknown goal is acquired."""
+        goal = Predicate(CAN, action)
+        helpers = self.reinforcers.get(goal)
+        if helpers is None:
+            if not self.learning:
+                return []
+            helpers = self._acquire(goal, level + 1, "can", self._t, f"impasse of predictor {requester.id}")
+        elif self.learning and helpers.level > level + 1:
+            helpers.level = level + 1
+        found = []
+        for helper in helpers.predictors:
+            helped, _, ahead = self.planner.plan(helper.conjunction, self.memory, here, available)
+            if helped is not None:
+                found.append((-requester.merit, 1, ahead, -helper.merit, helper.id, helped, helper, requester))
+        return found
 
 
 def _mean_plus(values: list[float] | list[int], sds: float) -> float:

@@ -1,0 +1,114 @@
+"""``skinnerlab run PROTOCOL``: run a protocol, show progress and each stage's figures, keep the trace."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from skinnerlab.cli.app import app, reports_errors
+from skinnerlab.protocol import load_protocol
+from skinnerlab.records import Record, StageRecord, TrialRecord
+from skinnerlab.run import RunResult, run_protocol
+from skinnerlab.subjects import SUBJECT_KINDS
+
+
+def _fraction(value: float | None) -> str:
+    return "—" if value is None else f"{value:.2f}"
+
+
+def stage_table(result: RunResult) -> Table:
+    """The per-stage table printed at the end of a run."""
+    table = Table(title=f"{result.protocol} · seed {result.seed} · {result.subject}", title_justify="left")
+    for column in ("stage", "trials", "steps", "reinforcers", "correct", "incorrect", "accuracy", "ended by"):
+        table.add_column(column, justify="left" if column in ("stage", "ended by") else "right")
+    learning = any(s.predictors_created or s.predictors_deleted for s in result.stages)
+    if learning:
+        table.add_column("predictors +/−", justify="right")
+    for stage in result.stages:
+        record = stage.record
+        row = [
+            record.stage,
+            str(record.trials),
+            str(record.steps),
+            str(record.reinforcers),
+            str(record.correct),
+            str(record.incorrect),
+            _fraction(stage.accuracy),
+            record.reason,
+        ]
+        if learning:
+            row.append(f"+{stage.predictors_created} −{stage.predictors_deleted}")
+        table.add_row(*row)
+    return table
+
+
+@app.command()
+@reports_errors
+def run(
+    protocol: Annotated[Path, typer.Argument(help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)],
+    seed: Annotated[int | None, typer.Option(help="The seed of every random choice (default: the protocol's).")] = None,
+    subject: Annotated[
+        str | None,
+        typer.Option(help=f"Run another subject: {', '.join(SUBJECT_KINDS)} (default: the protocol's)."),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="The trace file (default: runs/<protocol>-seed<seed>.mcap).")
+    ] = None,
+    overrides: Annotated[
+        list[str] | None,
+        typer.Option("--set", metavar="KEY=VALUE", help="Override a value, e.g. subject.exploration=0.2."),
+    ] = None,
+    max_steps: Annotated[int | None, typer.Option(min=1, help="End the run after this many steps.")] = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing trace file.")] = False,
+) -> None:
+    """Run PROTOCOL with its subject, write an MCAP trace, and print each stage's figures."""
+    loaded = load_protocol(protocol)
+    planned = sum(stage.trials or 0 for stage in loaded.protocol.stages)
+    console = Console(stderr=True)
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+        disable=not console.is_terminal,
+    ) as bar:
+        task = bar.add_task(f"{loaded.protocol.stages[0].name}", total=planned or None)
+
+        def advance(record: Record) -> None:
+            if isinstance(record, TrialRecord):
+                bar.update(task, advance=1, description=record.stage)
+            elif isinstance(record, StageRecord):
+                bar.update(task, description=f"{record.stage} done")
+
+        result = run_protocol(
+            loaded,
+            seed=seed,
+            subject=subject,
+            overrides=overrides or (),
+            out=out,
+            force=force,
+            max_steps=max_steps,
+            progress=advance,
+        )
+    Console(width=max(140, Console().width)).print(stage_table(result))
+    if result.reason == "max_steps":
+        print(
+            f"stopped after {result.steps} steps (--max-steps or the protocol's max_steps) before the last stage ended",
+            file=sys.stderr,
+        )
+    elif result.reason == "interrupted":
+        print(f"interrupted after {result.steps} steps; the trace holds every step so far", file=sys.stderr)
+    elif result.reason == "script":
+        print(f"the script ran out after {result.steps} steps", file=sys.stderr)
+    if result.trace is not None:
+        print(f"trace: {result.trace}   (view it: skinnerlab trace view {result.trace})")
+    if result.reason == "interrupted":
+        raise typer.Exit(130)
