@@ -18,9 +18,11 @@ __all__ = ["Conjunction"]
 class Conjunction:
     """An immutable conjunction of distinct terms, hashable and cheap to compare."""
 
-    __slots__ = ("_hash", "_set", "_text", "terms")
+    __slots__ = ("_hash", "_text", "term_set", "terms")
 
     terms: tuple[Term, ...]
+    #: The terms as a set, for subset tests (§2.6, deletion rule 3) and the learner's hot path.
+    term_set: frozenset[Term]
 
     def __init__(self, terms: Iterable[Term] = ()) -> None:
         ordered = tuple(terms)
@@ -34,7 +36,7 @@ class Conjunction:
                 raise TypeError(f"a conjunction holds terms, not {term!r}")
         text = " & ".join(map(str, ordered))
         object.__setattr__(self, "terms", ordered)
-        object.__setattr__(self, "_set", as_set)
+        object.__setattr__(self, "term_set", as_set)
         object.__setattr__(self, "_text", text)
         # Order-independent and the same in every process (no string-hash randomisation).
         object.__setattr__(self, "_hash", sum(t._hash for t in ordered) & 0xFFFFFFFFFFFF ^ len(ordered))
@@ -50,7 +52,7 @@ class Conjunction:
             return True
         if not isinstance(other, Conjunction):
             return NotImplemented
-        return self._hash == other._hash and self._set == other._set
+        return self._hash == other._hash and self.term_set == other.term_set
 
     def __hash__(self) -> int:
         return self._hash
@@ -62,7 +64,7 @@ class Conjunction:
         return iter(self.terms)
 
     def __contains__(self, term: object) -> bool:
-        return term in self._set
+        return term in self.term_set
 
     def __reduce__(self) -> tuple[type[Conjunction], tuple[tuple[Term, ...]]]:
         return (Conjunction, (self.terms,))
@@ -73,14 +75,9 @@ class Conjunction:
     def __repr__(self) -> str:
         return f"Conjunction({str(self)!r})"
 
-    @property
-    def term_set(self) -> frozenset[Term]:
-        """The terms as a set, for subset tests (§2.6, deletion rule 3)."""
-        return self._set
-
     def is_strict_subset_of(self, other: Conjunction) -> bool:
         """True when every term of this conjunction is in ``other`` and ``other`` has more."""
-        return self._set < other._set
+        return self.term_set < other.term_set
 
     def with_term(self, term: Term) -> Conjunction:
         """This conjunction extended by ``term`` (the incremental search of §2.3)."""

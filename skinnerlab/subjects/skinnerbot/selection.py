@@ -61,6 +61,7 @@ class Planner:
         self.place = place
         self._compiled: dict[Conjunction, tuple[tuple[Predicate, TemporalTag, int], ...]] = {}
         self._needed: dict[Conjunction, frozenset[Predicate]] = {}
+        self._recalled: dict[Conjunction, frozenset[Predicate]] = {}
 
     def _terms(self, conjunction: Conjunction) -> tuple[tuple[Predicate, TemporalTag, int], ...]:
         compiled = self._compiled.get(conjunction)
@@ -97,6 +98,12 @@ class Planner:
             for predicate, tag, kind in compiled
             if kind == _SENSE and tag in (TemporalTag.NOW, TemporalTag.FUT)
         )
+        # a remembered stimulus (:prev, :past) must be in memory now, at some age, whatever the plan
+        self._recalled[conjunction] = frozenset(
+            predicate
+            for predicate, tag, kind in compiled
+            if kind == _SENSE and tag in (TemporalTag.PREV, TemporalTag.PAST)
+        )
 
     def plan(
         self, conjunction: Conjunction, memory: WorkingMemory, here: str, available: frozenset[Predicate]
@@ -108,6 +115,9 @@ class Planner:
         """
         now = memory.at(0)
         if not self.needed_now(conjunction) <= now:
+            return None, None, 0
+        recalled = self._recalled[conjunction]
+        if recalled and not recalled <= memory.remembered_now():
             return None, None, 0
         terms = self._terms(conjunction)
         blocked: Predicate | None = None

@@ -12,12 +12,14 @@ action selection, which terms hold or can be made to hold a step or two ahead.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, KeysView, Mapping
 
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
 
 __all__ = ["WorkingMemory"]
+
+_NOBODY = Predicate("NOBODY", "nothing")  # never in memory: a key for building the age index
 
 _NOW, _PREV, _PAST, _FUT = TemporalTag.NOW, TemporalTag.PREV, TemporalTag.PAST, TemporalTag.FUT
 
@@ -34,6 +36,7 @@ class WorkingMemory:
         self.actions: deque[Predicate | None] = deque(maxlen=self.depth)
         self._keep: dict[Predicate, int] = {}
         self._terms: dict[Predicate, tuple[Term, Term, Term, Term]] = {}
+        self._ages: dict[Predicate, tuple[int, ...]] | None = None  # rebuilt after each change
 
     def keep(self, predicate: Predicate) -> int:
         """How many steps ``predicate`` stays retrievable after it was last true."""
@@ -60,16 +63,19 @@ class WorkingMemory:
         """Start a new step with what is true now (sensory and internal predicates)."""
         self.history.appendleft(frozenset(predicates))
         self.actions.appendleft(None)
+        self._ages = None
 
     def note(self, predicate: Predicate) -> None:
         """Add a predicate to the present step (an internal one, once it is known)."""
         self.history[0] = self.history[0] | {predicate}
+        self._ages = None
 
     def act(self, action: Predicate | None) -> None:
         """Record the action taken at the present step."""
         self.actions[0] = action
         if action is not None:
             self.history[0] = self.history[0] | {action}
+            self._ages = None
 
     # -- reading --------------------------------------------------------------------------------
 
@@ -77,19 +83,36 @@ class WorkingMemory:
         """What was true ``age`` steps ago (empty beyond memory)."""
         return self.history[age] if age < len(self.history) else frozenset()
 
+    def ages(self, predicate: Predicate) -> tuple[int, ...]:
+        """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
+        ages = self._ages
+        if ages is None:
+            found: dict[Predicate, list[int]] = {}
+            keep = self.keep
+            for age, predicates in enumerate(self.history):
+                for item in predicates:
+                    if age <= keep(item):
+                        found.setdefault(item, []).append(age)
+            ages = self._ages = {item: tuple(values) for item, values in found.items()}
+        return ages.get(predicate, ())
+
+    def remembered_now(self) -> KeysView[Predicate]:
+        """Every predicate with a retrievable age (cheap: read from the same per-step index)."""
+        self.ages(_NOBODY)
+        assert self._ages is not None
+        return self._ages.keys()
+
     def age_of(self, predicate: Predicate, *, since: int = 0) -> int | None:
         """The age of the latest step, at ``since`` steps ago or earlier, at which ``predicate`` was
         true and is still retrievable; None if there is none."""
-        keep = self.keep(predicate)
-        history = self.history
-        for age in range(since, min(keep, len(history) - 1) + 1):
-            if predicate in history[age]:
+        for age in self.ages(predicate):
+            if age >= since:
                 return age
         return None
 
     def retrievable(self, predicate: Predicate, age: int) -> bool:
         """Whether ``predicate`` was true exactly ``age`` steps ago and is still remembered."""
-        return age <= self.keep(predicate) and age < len(self.history) and predicate in self.history[age]
+        return age in self.ages(predicate)
 
     def remembered(self) -> set[Predicate]:
         """Every predicate still retrievable now."""
