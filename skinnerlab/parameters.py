@@ -63,6 +63,11 @@ class Deletion(_Parameters):
     subset_min_applications: PositiveInt = Field(
         10, description="Rule 3: both predictors need this many applications first."
     )
+    cooldown: NonNegativeInt = Field(
+        500,
+        description="Steps for which a conjunction whose predictor was deleted is not made a predictor of "
+        "that reinforcer again (a reset of the reinforcer lifts it; model-spec.md Amb-20: no churn).",
+    )
 
 
 class Nonstationarity(_Parameters):
@@ -79,7 +84,16 @@ class Nonstationarity(_Parameters):
         description="Reset every predictor's success counts ('all'), or spare those still right "
         "in their recent window ('failing').",
     )
-    max_resets: PositiveInt | None = Field(None, description="Resets allowed per reinforcer; none = no limit.")
+    max_resets: PositiveInt | None = Field(
+        1,
+        description="Resets allowed per reinforcer; none = no limit. One: the contingencies of a staged "
+        "protocol change once per reinforcer, and later failures are mostly the subject's own errors.",
+    )
+    clears: Literal["tables-and-predictors", "predictors"] = Field(
+        "tables-and-predictors",
+        description="What a reset clears: the reinforcer's conjunction tables and its predictors' success "
+        "counts (§2.1.2), or only the predictors' counts (a reading that fails, model-spec.md §12b).",
+    )
 
 
 class SkinnerbotParameters(_Parameters):
@@ -97,6 +111,11 @@ class SkinnerbotParameters(_Parameters):
     )
     lookahead: Annotated[int, Field(ge=0, le=3)] = Field(
         2, description="Steps ahead over which :prev and :past terms may still be completed (Figure 5)."
+    )
+    request_discount: Probability = Field(
+        0.9,
+        description="A CAN goal requested by a blocked predictor ranks at the requester's merit times the "
+        "helper's, times this (the extra step may fail); 1 ranks it as the requester (§2.5).",
     )
     max_terms: Annotated[int, Field(ge=1, le=6)] = Field(3, description="Largest conjunction searched.")
     best_sd: Annotated[float, Field(ge=0.0)] = Field(

@@ -38,6 +38,7 @@ class ReinforcerState:
     rewarded: dict[Conjunction, int] = field(default_factory=dict)
     larger: set[Conjunction] = field(default_factory=set)  # its conjunctions of two or more terms
     predictors: list[LivePredictor] = field(default_factory=list)
+    deleted: dict[Conjunction, int] = field(default_factory=dict)  # conjunction → step its predictor went
     false_alarm_since_reward: bool = False
     resets: int = 0
     received_count: int = 0

@@ -214,7 +214,13 @@ class Planner:
             elif place_next != here:
                 return None
         if act_now is None:
+            # Only a later move is needed: make it now and stay, which keeps the plan (a rat that
+            # hears the pump goes to the dispenser at once).
+            if d == 1 and act_next is not None:
+                return act_next
+            if d == 1 and place_after is not None:
+                return _STAY if place_after == here else Predicate(self.move, place_after)
             if act_next is not None or place_after is not None:
-                return None  # only later steps would need an action: nothing to do now
+                return None  # only moves two steps on would be needed: nothing to do now
             return _FREE
         return act_now

@@ -165,6 +165,7 @@ class Skinnerbot(Subject):
             return
         predictor.alive = False
         predictor.reinforcer.predictors.remove(predictor)
+        predictor.reinforcer.deleted[predictor.conjunction] = t
         sharing = self.by_conjunction[predictor.conjunction]
         sharing.remove(predictor)
         if not sharing:
@@ -306,7 +307,9 @@ class Skinnerbot(Subject):
         if settings.max_resets is not None and state.resets >= settings.max_resets:
             return
         state.resets += 1
-        state.start_counting(self.registry)
+        state.deleted.clear()  # the contingencies changed: old rules may be worth trying again
+        if settings.clears == "tables-and-predictors":
+            state.start_counting(self.registry)
         for predictor in state.predictors:
             if settings.scope == "failing" and predictor.recent and all(predictor.recent):
                 continue
@@ -362,6 +365,9 @@ class Skinnerbot(Subject):
     def _create(self, state: ReinforcerState, satisfied: list[Conjunction], t: int, reason: str) -> None:
         """New predictors from the best-scoring conjunctions that predicted this reward (§2.6)."""
         taken = {p.conjunction for p in state.predictors}
+        cooldown = self.parameters.deletion.cooldown  # type: ignore[union-attr]
+        if cooldown:
+            taken.update(c for c, when in state.deleted.items() if t - when < cooldown)
         registry = self.registry
         scored = [
             (state.merit_of(registry, c), c)
@@ -466,7 +472,8 @@ class Skinnerbot(Subject):
     ) -> tuple[Predicate, LivePredictor, LivePredictor | None] | None:
         """The action of the best applicable predictor: the most basic goal first (A23); within a
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
-        merit, A22), then a direct action before a requested one, then the least look-ahead."""
+        merit times its own, discounted, A22), then a direct action before a requested one, then
+        the least look-ahead."""
         memory, plan = self.memory, self.planner.plan
         goals: dict[int, list[ReinforcerState]] = {}
         for state in self.reinforcers.values():
@@ -495,7 +502,7 @@ class Skinnerbot(Subject):
         self, requester: LivePredictor, action: Predicate, level: int, available: frozenset[Predicate], here: str
     ) -> list[tuple]:
         """A blocked predictor requests the CAN goal of its missing action (§2.4-§2.5): the goal's
-        applicable predictors, ranked by the requester's merit. An unknown goal is acquired."""
+        applicable predictors, ranked by the chain's merit. An unknown goal is acquired."""
         goal = Predicate(CAN, action)
         helpers = self.reinforcers.get(goal)
         if helpers is None:
@@ -505,10 +512,14 @@ class Skinnerbot(Subject):
         elif self.learning and helpers.level > level + 1:
             helpers.level = level + 1
         found = []
+        discount = getattr(self.parameters, "request_discount", 1.0)
         for helper in helpers.predictors:
             helped, _, ahead = self.planner.plan(helper.conjunction, self.memory, here, available)
             if helped is not None:
-                found.append((-requester.merit, 1, ahead, -helper.merit, helper.id, helped, helper, requester))
+                # the chain's worth: the requester's merit, times the helper's, discounted for the
+                # extra step a request needs before the requester can act
+                rank = -requester.merit * helper.merit * discount
+                found.append((rank, 1, ahead, -helper.merit, helper.id, helped, helper, requester))
         return found
 
 

@@ -1,0 +1,105 @@
+"""End-to-end learning: the skinnerbot acquires the paper's predictors in the shipped protocols.
+
+Magazine training (§2.3), bar pressing with a CAN goal (§2.4-§2.5) and the four DMTS stages
+(§3.1, §4.1) with a few seeds each; Figure 4's rules as a fixed set solve the final stage. These
+runs take a second or two each; the seed sweeps behind the issue's figures are in
+``benchmarks/dmts_learning.py``.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from skinnerlab.engine import ListSink, simulate
+from skinnerlab.parameters import PredictorsParameters
+from skinnerlab.protocol import load_protocol
+from skinnerlab.records import PredictorRecord, RunRecord, StageRecord, StepRecord, TrialRecord
+
+FIGURE_4 = [
+    "RECEIVE(water) ← HEAR(pump) & GOTO(dispenser)",
+    "HEAR(pump) ← PRESS(switch1):past & PRESS(switch1)",
+    "HEAR(pump) ← PRESS(switch2):past & PRESS(switch2)",
+    "SEE(light) ← NOT(reinforced):past & PRESS(switch1)",
+    "SEE(light) ← NOT(reinforced):past & PRESS(switch2)",
+    "SEE(switch1) ← SEE(light) & POKE(poke-port)",
+    "SEE(switch2) ← SEE(light) & POKE(poke-port)",
+    "CAN(PRESS(switch1)) ← SEE(switch1) & GOTO(sw1-loc)",
+    "CAN(PRESS(switch2)) ← SEE(switch2) & GOTO(sw2-loc)",
+    "CAN(POKE(poke-port)) ← AT(port-loc):fut",
+]
+
+
+def run(path: str, seed: int, overrides: tuple[str, ...] = ()) -> ListSink:
+    sink = ListSink()
+    simulate(load_protocol(path, overrides).protocol, sink, seed=seed)
+    return sink
+
+
+def alive_at_end(sink: ListSink) -> set[str]:
+    """The predictors alive when the run ended (the last snapshot)."""
+    end = sink.of(RunRecord)[-1].t
+    return {p.text for p in sink.of(PredictorRecord) if p.event == "snapshot" and p.t == end}
+
+
+def last_accuracy(sink: ListSink, stage: str, window: int = 20) -> float:
+    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == stage][-window:]
+    judged = outcomes.count("correct") + outcomes.count("incorrect")
+    return outcomes.count("correct") / judged
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_magazine_training_learns_to_go_to_the_dispenser_at_the_pump(seed: int) -> None:
+    """§2.3: RECEIVE(water) ← HEAR(pump) & GOTO(dispenser), or its AT(dispenser):fut twin."""
+    alive = alive_at_end(run("protocols/magazine.yaml", seed))
+    assert alive & {"RECEIVE(water) ← GOTO(dispenser) & HEAR(pump)", "RECEIVE(water) ← HEAR(pump) & AT(dispenser):fut"}
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_bar_pressing_learns_the_pump_and_the_can_goal_and_shuttles(seed: int) -> None:
+    """§2.4-§2.5: HEAR(pump) ← PRESS(bar); CAN(PRESS(bar)) from the impasse at the dispenser;
+    then the subject shuttles between the bar (ne-corner) and the dispenser."""
+    sink = run("protocols/barpress.yaml", seed)
+    alive = alive_at_end(sink)
+    assert "HEAR(pump) ← PRESS(bar)" in alive
+    assert any(text.startswith("CAN(PRESS(bar)) ←") for text in alive)
+    pressing = [s for s in sink.of(StepRecord) if s.stage == "bar-press"][-30:]  # once it has learnt
+    places = [next(p for p in s.percepts if p.startswith("AT(")) for s in pressing]
+    shuttle = sum(place in ("AT(ne-corner)", "AT(dispenser)") for place in places) / len(places)
+    assert shuttle > 0.8
+    presses = sum(s.action == "PRESS(bar)" for s in pressing)
+    drinks = sum("RECEIVE(water)" in s.received for s in pressing)
+    assert presses >= 6 and drinks >= 0.6 * presses
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_dmts_all_four_stages_and_the_final_stage_is_learnt(seed: int) -> None:
+    """§3.1, §4.1: 10 + 20 + 20 + 120 trials, and ≥ 80% correct over the last 20 trials."""
+    sink = run("protocols/dmts.yaml", seed)
+    stages = sink.of(StageRecord)
+    assert [(s.stage, s.trials, s.reason) for s in stages] == [
+        ("magazine", 10, "trials"),
+        ("switch-press", 20, "trials"),
+        ("light-poke", 20, "trials"),
+        ("delayed-match", 120, "trials"),
+    ]
+    assert last_accuracy(sink, "delayed-match") >= 0.8
+    alive = alive_at_end(sink)
+    for switch in ("switch1", "switch2"):  # the crucial match relation of §2.2, in some form
+        assert any(
+            text.startswith("HEAR(pump) ←") and f"PRESS({switch}):past" in text and f"& PRESS({switch})" in text
+            for text in alive
+        ), switch
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_figure4_rules_perform_the_final_stage(seed: int) -> None:
+    """Figure 4's ten predictors, as a fixed set, solve the final DMTS stage (≥ 95% correct)."""
+    protocol = load_protocol("protocols/dmts.yaml").protocol
+    stage = protocol.model_copy(
+        update={"stages": [protocol.stages[3]], "subject": PredictorsParameters(predictors=FIGURE_4, exploration=0.1)}
+    )
+    sink = ListSink()
+    simulate(stage, sink, seed=seed)
+    record = sink.of(StageRecord)[0]
+    assert record.trials == 120
+    assert record.correct / (record.correct + record.incorrect) >= 0.95
