@@ -52,12 +52,12 @@ stages:
   - name: bar-press
     description: >
       No more free pumps: only a press of the bar runs the pump (§2.4). Each press is a trial,
-      correct when the water is collected, incorrect when it is left. The stage ends once 9 of
-      the last 10 presses were followed by drinking; if fewer than 3 of the last 10 were, the
+      correct when the water is collected, incorrect when it is left. The stage ends once 18 of
+      the last 20 presses were followed by drinking; if fewer than 3 of the last 10 were, the
       subject has lost the magazine habit and goes back to stage 1.
     trials: 150
     steps: 6000
-    criterion: {accuracy: 0.9, window: 10}
+    criterion: {accuracy: 0.9, window: 20}
     regress: {to: magazine, accuracy_below: 0.3, window: 10}
     trial:
       phases:
@@ -68,4 +68,5 @@ stages:
         drink:
           on:
             RECEIVE(water): {outcome: correct, next: end}
+            PRESS(bar): {do: [pump := running], next: drink}  # every press runs the pump (§2.4)
           timeout: {after: 4, outcome: incorrect, next: end}

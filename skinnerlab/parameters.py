@@ -64,9 +64,9 @@ class Deletion(_Parameters):
         10, description="Rule 3: both predictors need this many applications first."
     )
     cooldown: NonNegativeInt = Field(
-        500,
-        description="Steps for which a conjunction whose predictor was deleted is not made a predictor of "
-        "that reinforcer again (a reset of the reinforcer lifts it; model-spec.md Amb-20: no churn).",
+        300,
+        description="Steps for which a conjunction whose predictor was displaced (rules 2 and 3) is not made "
+        "a predictor of that reinforcer again (a reset lifts it; model-spec.md Amb-20: no churn).",
     )
 
 

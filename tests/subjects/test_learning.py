@@ -60,7 +60,16 @@ def test_bar_pressing_learns_the_pump_and_the_can_goal_and_shuttles(seed: int) -
     then the subject shuttles between the bar (ne-corner) and the dispenser."""
     sink = run("protocols/barpress.yaml", seed)
     alive = alive_at_end(sink)
-    assert "HEAR(pump) ← PRESS(bar)" in alive
+    # PRESS(bar) alone, or with the approach that precedes a single press: a second press while
+    # the pump still runs is no new onset of HEAR(pump), so the learner prefers "arrive, then press"
+    pump = [
+        p
+        for p in sink.of(PredictorRecord)
+        if p.event == "snapshot" and p.t == sink.of(RunRecord)[-1].t and p.consequent == "HEAR(pump)"
+    ]
+    assert any(
+        "PRESS(bar)" in p.text.split("← ")[1].split(" & ") and p.text.count("&") <= 1 and p.merit >= 0.8 for p in pump
+    ), sorted(p.text for p in pump)
     assert any(text.startswith("CAN(PRESS(bar)) ←") for text in alive)
     pressing = [s for s in sink.of(StepRecord) if s.stage == "bar-press"][-30:]  # once it has learnt
     places = [next(p for p in s.percepts if p.startswith("AT(")) for s in pressing]

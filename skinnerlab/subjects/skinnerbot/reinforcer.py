@@ -64,7 +64,7 @@ class ReinforcerState:
 
     def add_larger(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> bool:
         """Start counting a larger conjunction for this reinforcer, from zero (Amb-7)."""
-        if conjunction in self.larger:
+        if len(conjunction) < 2 or conjunction in self.larger:
             return False
         registry.add(conjunction)
         self.larger.add(conjunction)

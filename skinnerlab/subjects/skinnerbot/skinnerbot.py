@@ -165,7 +165,8 @@ class Skinnerbot(Subject):
             return
         predictor.alive = False
         predictor.reinforcer.predictors.remove(predictor)
-        predictor.reinforcer.deleted[predictor.conjunction] = t
+        if not reason.startswith("rule 1"):  # displaced by a better one: proposing it again is churn
+            predictor.reinforcer.deleted[predictor.conjunction] = t
         sharing = self.by_conjunction[predictor.conjunction]
         sharing.remove(predictor)
         if not sharing:
@@ -341,10 +342,13 @@ class Skinnerbot(Subject):
             # Rule 3 needs confidence that the two are equivalent: enough trials of both (§2.6).
             if not predictor.alive or predictor.applications < rules.subset_min_applications:
                 continue
+            instrumental = self._instrumental(predictor.conjunction)
             for other in state.predictors:
                 if (
                     other is not predictor
                     and other.conjunction.is_strict_subset_of(predictor.conjunction)
+                    # a rule without the action cannot stand in for one that says what to do (§2.3)
+                    and instrumental <= other.conjunction.term_set
                     and other.applications >= rules.subset_min_applications
                     and other.merit >= predictor.merit - rules.subset_merit_tolerance
                 ):
@@ -361,6 +365,16 @@ class Skinnerbot(Subject):
         for predictor in successful:
             if predictor.alive and predictor.merit >= parameters.acquisition_merit:
                 self._acquire_from(predictor, t)
+
+    def _instrumental(self, conjunction: Conjunction) -> frozenset[Term]:
+        """The terms an action makes true: actions, and places at ``:fut`` (GOTO(x) makes AT(x):fut)."""
+        return frozenset(
+            term
+            for term in conjunction.terms
+            if term.predicate in self.actions
+            or term.predicate.name == MOVE
+            or (term.predicate.name == PLACE and term.tag is TemporalTag.FUT)
+        )
 
     def _create(self, state: ReinforcerState, satisfied: list[Conjunction], t: int, reason: str) -> None:
         """New predictors from the best-scoring conjunctions that predicted this reward (§2.6)."""
@@ -431,8 +445,8 @@ class Skinnerbot(Subject):
         else:
             singles = [c.terms[0] for c in held if len(c) == 1]
         for conjunction in held:
-            if len(conjunction) >= parameters.max_terms:
-                continue
+            if conjunction is NULL or len(conjunction) >= parameters.max_terms:
+                continue  # the null conjunction joined with a term is that term, already kept
             for term in singles:
                 if term not in conjunction:
                     state.add_larger(registry, registry.joined(conjunction, term))
@@ -503,6 +517,8 @@ class Skinnerbot(Subject):
     ) -> list[tuple]:
         """A blocked predictor requests the CAN goal of its missing action (§2.4-§2.5): the goal's
         applicable predictors, ranked by the chain's merit. An unknown goal is acquired."""
+        if action not in self.actions:
+            return []  # an impasse is an action the subject has but cannot take here (§2.4)
         goal = Predicate(CAN, action)
         helpers = self.reinforcers.get(goal)
         if helpers is None:

@@ -1,0 +1,108 @@
+"""Merit and demerit (§2.6, Figure 2; model-spec.md A8, Q1-Q4, note section 3, pitfalls 12.1-12.2)."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from skinnerlab.subjects.skinnerbot import demerit, merit
+
+#: model-spec.md note section 3: r, n, M(r, n), D(r, n), to 4 decimals.
+WORKED = [
+    (0, 0, 0.0000, 1.0000),
+    (1, 1, 0.2000, 1.0000),
+    (0, 1, 0.0000, 1.0000),
+    (1, 2, 0.2062, 0.8571),
+    (2, 2, 0.4125, 1.0000),
+    (1, 3, 0.2028, 0.6508),
+    (2, 3, 0.4056, 0.8254),
+    (3, 3, 0.6083, 1.0000),
+    (3, 4, 0.5297, 0.8393),
+    (4, 6, 0.5361, 0.7460),
+    (2, 13, 0.1399, 0.2468),
+    (3, 10, 0.2647, 0.4000),
+    (0, 2, 0.0, 0.7143),
+    (0, 3, 0.0, 0.4762),
+    (0, 4, 0.0, 0.3571),
+    (0, 5, 0.0, 0.2857),
+    (10, 10, 0.8825, 1.0000),
+    (20, 30, 0.6406, 0.6825),
+    (50, 100, 0.4941, 0.5071),
+]
+
+
+@pytest.mark.parametrize(("r", "n", "m", "d"), WORKED, ids=[f"r{r}-n{n}" for r, n, _, _ in WORKED])
+def test_worked_values(r: int, n: int, m: float, d: float) -> None:
+    assert round(merit(r, n), 4) == m
+    assert round(demerit(r, n), 4) == d
+
+
+def test_the_papers_three_values() -> None:
+    """§2.6: 'true 6 times and followed by reward 4 times … a merit of 0.536'; 'true twice, and
+    followed by reward each time … a merit of only 0.413'."""
+    assert round(4 / 6, 3) == 0.667
+    assert round(merit(4, 6), 3) == 0.536
+    # M(2, 2) = 0.4125 exactly: the paper rounds half up to 0.413 (Python's round() gives 0.412).
+    assert merit(2, 2) == pytest.approx(0.413, abs=0.0005 + 1e-12)
+    assert merit(4, 6) == pytest.approx(0.536111, abs=1e-6)
+    assert merit(2, 2) == pytest.approx(0.4125, abs=1e-12)
+
+
+def test_constants_order_the_three_cases() -> None:
+    """§2.6: 'The constants in the merit equation were chosen so that M(4,6) > M(2,2) > M(2,3).'"""
+    assert merit(4, 6) > merit(2, 2) > merit(2, 3)
+    assert merit(2, 3) == pytest.approx(0.405556, abs=1e-6)
+
+
+@pytest.mark.parametrize("r", [0, 1, 5])
+def test_no_samples_means_merit_0_and_demerit_1(r: int) -> None:
+    """§2.6 'For n = 0 the merit is defined to be 0 and the demerit 1' (pitfall 12.1: a port had
+    these the wrong way round)."""
+    assert merit(r, 0) == 0.0
+    assert demerit(r, 0) == 1.0
+    assert isinstance(merit(r, 0), float)
+    assert isinstance(demerit(r, 0), float)
+
+
+def test_float_division() -> None:
+    """Pitfall 12.2: ``r / n`` on integers must not truncate."""
+    assert merit(1, 3) == pytest.approx((1 / 3) * (1 - 1.175 / 3), rel=1e-12)
+    assert merit(1, 3) > 0.2
+    assert demerit(1, 3) == pytest.approx(1 / 3 + 2 / (0.7 * 9), rel=1e-12)
+    assert merit(2, 3) == pytest.approx((2 / 3) * (1 - 1.175 / 3), rel=1e-12)
+    for value in (merit(1, 3), demerit(1, 3), merit(3, 7), demerit(3, 7)):
+        assert isinstance(value, float)
+
+
+def test_the_floor_binds_only_at_n_1() -> None:
+    """max(0.2, 1 − 1.175/n): the 0.2 floor binds only for n < 1.469, i.e. n = 1."""
+    assert merit(1, 1) == pytest.approx(0.2)
+    for n in range(2, 50):
+        assert merit(n, n) == pytest.approx(1 - 1.175 / n, rel=1e-12)
+
+
+@pytest.mark.parametrize("rate", [0.0, 0.25, 0.5, 0.75, 1.0])
+def test_both_converge_to_the_rate(rate: float) -> None:
+    """§2.6: 'As n approaches ∞, merit and demerit both converge to r/n.'"""
+    gaps = []
+    for n in (100, 1_000, 10_000, 1_000_000):
+        r = round(rate * n)
+        assert merit(r, n) <= r / n <= demerit(r, n)
+        assert r / n - merit(r, n) <= 1.175 / n + 1e-15
+        assert demerit(r, n) - r / n <= 1 / (0.7 * n) + 1e-15
+        gaps.append(demerit(r, n) - merit(r, n))
+    assert gaps == sorted(gaps, reverse=True)
+    assert gaps[-1] < 2e-6
+    assert merit(round(rate * 1_000_000), 1_000_000) == pytest.approx(rate, abs=2e-6)
+    assert demerit(round(rate * 1_000_000), 1_000_000) == pytest.approx(rate, abs=2e-6)
+
+
+@given(st.integers(min_value=0, max_value=10_000).flatmap(lambda n: st.tuples(st.integers(0, n), st.just(n))))
+def test_merit_and_demerit_bound_the_rate(pair: tuple[int, int]) -> None:
+    """Merit is a lower and demerit an upper bound on the reward rate, both within 0..1."""
+    r, n = pair
+    m, d = merit(r, n), demerit(r, n)
+    assert 0.0 <= m <= d <= 1.0
+    if n:
+        assert m <= r / n <= d
