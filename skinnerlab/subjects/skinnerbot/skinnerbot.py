@@ -409,31 +409,41 @@ class Skinnerbot(Subject):
         registry = self.registry
         parameters: SkinnerbotParameters = self.parameters  # type: ignore[assignment]
         counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
-        table = [NULL, *(c for c in registry.singles() if state.holds_in_table(c)), *state.larger]
-        rates: list[float] = []
-        rewards: list[int] = []
-        for c in table:
+        singles_table = [c for c in registry.singles() if state.holds_in_table(c)]
+        # One pass for the population statistics of rates and reward counts: over the whole table
+        # (the best conjunctions) and over the single terms alone (the best predicates).
+        sums = [0.0, 0.0, 0.0, 0.0]  # rate, rate², reward, reward² over single terms
+        for c in singles_table:
             n = counts[c] - baseline.get(c, 0)
             r = rewarded.get(c, 0)
-            rates.append(r / n if n > 0 else 0.0)
-            rewards.append(r)
-        rate_bar = _mean_plus(rates, parameters.best_sd)
-        reward_bar = _mean_plus(rewards, parameters.best_sd)
-        best = {
-            c for c, rate, reward in zip(table, rates, rewards, strict=True) if rate >= rate_bar or reward >= reward_bar
-        }
-        held = [c for c in satisfied if c in best and state.holds_in_table(c)]
-        if parameters.best_pools in ("separate", "predicates"):
-            count = sum(1 for c in table if len(c) == 1)
-            single_rates, single_rewards = rates[1 : 1 + count], rewards[1 : 1 + count]
-            rate_bar = _mean_plus(single_rates, parameters.best_sd) if count else 0.0
-            reward_bar = _mean_plus(single_rewards, parameters.best_sd) if count else 0.0
-            best_single = {
-                c
-                for c, rate, reward in zip(table[1 : 1 + count], single_rates, single_rewards, strict=True)
-                if rate >= rate_bar or reward >= reward_bar
-            }
-            singles = [c.terms[0] for c in satisfied if c in best_single and state.holds_in_table(c)]
+            rate = r / n if n > 0 else 0.0
+            sums[0] += rate
+            sums[1] += rate * rate
+            sums[2] += r
+            sums[3] += r * r
+        whole = list(sums)
+        for c in (NULL, *state.larger):
+            n = counts[c] - baseline.get(c, 0)
+            r = rewarded.get(c, 0)
+            rate = r / n if n > 0 else 0.0
+            whole[0] += rate
+            whole[1] += rate * rate
+            whole[2] += r
+            whole[3] += r * r
+        size = len(singles_table) + 1 + len(state.larger)
+        rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
+
+        def is_best(c: Conjunction, bars: tuple[float, float]) -> bool:
+            n = counts[c] - baseline.get(c, 0)
+            r = rewarded.get(c, 0)
+            return (r / n if n > 0 else 0.0) >= bars[0] or r >= bars[1]
+
+        held = [c for c in satisfied if state.holds_in_table(c) and is_best(c, (rate_bar, reward_bar))]
+        if parameters.best_pools in ("separate", "predicates") and singles_table:
+            single_bars = _bars(sums, len(singles_table), parameters.best_sd)
+            singles = [
+                c.terms[0] for c in satisfied if len(c) == 1 and state.holds_in_table(c) and is_best(c, single_bars)
+            ]
             if parameters.best_pools == "predicates":
                 # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
                 chosen = {term.predicate for term in singles}
@@ -489,6 +499,7 @@ class Skinnerbot(Subject):
         merit times its own, discounted, A22), then a direct action before a requested one, then
         the least look-ahead."""
         memory, plan = self.memory, self.planner.plan
+        self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
         goals: dict[int, list[ReinforcerState]] = {}
         for state in self.reinforcers.values():
             if state.kind != "can" and state.predictors:
@@ -527,24 +538,30 @@ class Skinnerbot(Subject):
             helpers = self._acquire(goal, level + 1, "can", self._t, f"impasse of predictor {requester.id}")
         elif self.learning and helpers.level > level + 1:
             helpers.level = level + 1
-        found = []
+        plans = self._helper_plans.get(goal)
+        if plans is None:  # planned once per step, however many predictors request the goal
+            plans = self._helper_plans[goal] = []
+            for helper in helpers.predictors:
+                helped, _, ahead = self.planner.plan(helper.conjunction, self.memory, here, available)
+                if helped is not None:
+                    plans.append((helper, helped, ahead))
         discount = getattr(self.parameters, "request_discount", 1.0)
-        for helper in helpers.predictors:
-            helped, _, ahead = self.planner.plan(helper.conjunction, self.memory, here, available)
-            if helped is not None:
-                # the chain's worth: the requester's merit, times the helper's, discounted for the
-                # extra step a request needs before the requester can act
-                rank = -requester.merit * helper.merit * discount
-                found.append((rank, 1, ahead, -helper.merit, helper.id, helped, helper, requester))
-        return found
+        # the chain's worth: the requester's merit, times the helper's, discounted for the extra
+        # step a request needs before the requester can act
+        return [
+            (-requester.merit * helper.merit * discount, 1, ahead, -helper.merit, helper.id, helped, helper, requester)
+            for helper, helped, ahead in plans
+        ]
 
 
-def _mean_plus(values: list[float] | list[int], sds: float) -> float:
-    """The mean of ``values`` plus ``sds`` population standard deviations."""
-    count = len(values)
-    mean = sum(values) / count
-    variance = sum((v - mean) ** 2 for v in values) / count
-    return mean + sds * variance**0.5
+def _bars(sums: list[float], size: int, sds: float) -> tuple[float, float]:
+    """``mean + sds·SD`` of the rates and of the reward counts, from their sums and sums of squares."""
+    bars = []
+    for total, squares in ((sums[0], sums[1]), (sums[2], sums[3])):
+        mean = total / size
+        variance = max(0.0, squares / size - mean * mean)
+        bars.append(mean + sds * variance**0.5)
+    return bars[0], bars[1]
 
 
 def levels_from_text(levels: Mapping[str, int] | Iterable[tuple[str, int]]) -> dict[Predicate, int]:
