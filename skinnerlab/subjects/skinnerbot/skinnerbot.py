@@ -410,26 +410,10 @@ class Skinnerbot(Subject):
         parameters: SkinnerbotParameters = self.parameters  # type: ignore[assignment]
         counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
         singles_table = [c for c in registry.singles() if state.holds_in_table(c)]
-        # One pass for the population statistics of rates and reward counts: over the whole table
-        # (the best conjunctions) and over the single terms alone (the best predicates).
-        sums = [0.0, 0.0, 0.0, 0.0]  # rate, rate², reward, reward² over single terms
-        for c in singles_table:
-            n = counts[c] - baseline.get(c, 0)
-            r = rewarded.get(c, 0)
-            rate = r / n if n > 0 else 0.0
-            sums[0] += rate
-            sums[1] += rate * rate
-            sums[2] += r
-            sums[3] += r * r
-        whole = list(sums)
-        for c in (NULL, *state.larger):
-            n = counts[c] - baseline.get(c, 0)
-            r = rewarded.get(c, 0)
-            rate = r / n if n > 0 else 0.0
-            whole[0] += rate
-            whole[1] += rate * rate
-            whole[2] += r
-            whole[3] += r * r
+        # The population statistics of rates and reward counts: over the single terms alone (the
+        # best predicates) and over the whole table (the best conjunctions).
+        sums = _sums(singles_table, counts, baseline, rewarded)
+        whole = [a + b for a, b in zip(sums, _sums((NULL, *state.larger), counts, baseline, rewarded), strict=True)]
         size = len(singles_table) + 1 + len(state.larger)
         rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
 
@@ -552,6 +536,25 @@ class Skinnerbot(Subject):
             (-requester.merit * helper.merit * discount, 1, ahead, -helper.merit, helper.id, helped, helper, requester)
             for helper, helped, ahead in plans
         ]
+
+
+def _sums(
+    conjunctions: Iterable[Conjunction],
+    counts: Mapping[Conjunction, int],
+    baseline: Mapping[Conjunction, int],
+    rewarded: Mapping[Conjunction, int],
+) -> list[float]:
+    """Sums of reward rate, its square, reward count and its square over ``conjunctions``."""
+    sums = [0.0, 0.0, 0.0, 0.0]
+    for c in conjunctions:
+        n = counts[c] - baseline.get(c, 0)
+        r = rewarded.get(c, 0)
+        rate = r / n if n > 0 else 0.0
+        sums[0] += rate
+        sums[1] += rate * rate
+        sums[2] += r
+        sums[3] += r * r
+    return sums
 
 
 def _bars(sums: list[float], size: int, sds: float) -> tuple[float, float]:
