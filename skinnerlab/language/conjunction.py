@@ -4,6 +4,10 @@ A conjunction is a set of terms that must all hold: ``PRESS(switch1):past & PRES
 Equality is set equality (the order of the terms does not change what it means); the order the
 terms were written in is kept for printing, so a predictor copied from the paper prints back as
 written. The empty conjunction is the *null conjunction* from which the learner's search starts.
+
+A conjunction *is* a ``frozenset`` of its terms, so hashing, equality and subset tests run at C
+speed in the learner's per-step loop; its hash comes from the terms' text-derived hashes, so it is
+the same in every run.
 """
 
 from __future__ import annotations
@@ -15,31 +19,29 @@ from skinnerlab.language.term import Term
 __all__ = ["Conjunction"]
 
 
-class Conjunction:
+class Conjunction(frozenset):
     """An immutable conjunction of distinct terms, hashable and cheap to compare."""
 
-    __slots__ = ("_hash", "_text", "term_set", "terms")
+    __slots__ = ("_text", "terms")
 
     terms: tuple[Term, ...]
-    #: The terms as a set, for subset tests (§2.6, deletion rule 3) and the learner's hot path.
-    term_set: frozenset[Term]
 
-    def __init__(self, terms: Iterable[Term] = ()) -> None:
+    def __new__(cls, terms: Iterable[Term] = ()) -> Conjunction:
         ordered = tuple(terms)
-        as_set = frozenset(ordered)
-        if len(as_set) != len(ordered):
-            seen: set[Term] = set()
-            twice = next(t for t in ordered if t in seen or seen.add(t))
-            raise ValueError(f"term '{twice}' appears twice in the conjunction")
         for term in ordered:
             if not isinstance(term, Term):
                 raise TypeError(f"a conjunction holds terms, not {term!r}")
-        text = " & ".join(map(str, ordered))
+        self = super().__new__(cls, ordered)
+        if len(self) != len(ordered):
+            seen: set[Term] = set()
+            twice = next(t for t in ordered if t in seen or seen.add(t))
+            raise ValueError(f"term '{twice}' appears twice in the conjunction")
         object.__setattr__(self, "terms", ordered)
-        object.__setattr__(self, "term_set", as_set)
-        object.__setattr__(self, "_text", text)
-        # Order-independent and the same in every process (no string-hash randomisation).
-        object.__setattr__(self, "_hash", sum(t._hash for t in ordered) & 0xFFFFFFFFFFFF ^ len(ordered))
+        object.__setattr__(self, "_text", " & ".join(map(str, ordered)))
+        return self
+
+    def __init__(self, terms: Iterable[Term] = ()) -> None:  # the work is done in __new__
+        pass
 
     def __setattr__(self, key: str, value: object) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable")
@@ -47,27 +49,21 @@ class Conjunction:
     def __delattr__(self, key: str) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable")
 
-    def __eq__(self, other: object) -> bool:
-        if self is other:
-            return True
-        if not isinstance(other, Conjunction):
-            return NotImplemented
-        return self._hash == other._hash and self.term_set == other.term_set
-
-    def __hash__(self) -> int:
-        return self._hash
-
-    def __len__(self) -> int:
-        return len(self.terms)
+    __hash__ = frozenset.__hash__
+    __eq__ = frozenset.__eq__
+    __ne__ = frozenset.__ne__
 
     def __iter__(self) -> Iterator[Term]:
         return iter(self.terms)
 
-    def __contains__(self, term: object) -> bool:
-        return term in self.term_set
-
     def __reduce__(self) -> tuple[type[Conjunction], tuple[tuple[Term, ...]]]:
         return (Conjunction, (self.terms,))
+
+    def __copy__(self) -> Conjunction:
+        return self
+
+    def __deepcopy__(self, memo: dict) -> Conjunction:
+        return self
 
     def __str__(self) -> str:
         return self._text if self.terms else "(null conjunction)"
@@ -75,9 +71,14 @@ class Conjunction:
     def __repr__(self) -> str:
         return f"Conjunction({str(self)!r})"
 
+    @property
+    def term_set(self) -> frozenset[Term]:
+        """The terms as a set (the conjunction itself), for subset tests (§2.6, deletion rule 3)."""
+        return self
+
     def is_strict_subset_of(self, other: Conjunction) -> bool:
         """True when every term of this conjunction is in ``other`` and ``other`` has more."""
-        return self.term_set < other.term_set
+        return frozenset.__lt__(self, other)
 
     def with_term(self, term: Term) -> Conjunction:
         """This conjunction extended by ``term`` (the incremental search of §2.3)."""

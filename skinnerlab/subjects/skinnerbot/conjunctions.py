@@ -93,7 +93,7 @@ class ConjunctionRegistry:
             bucket = index.get(term)
             if bucket:
                 for candidate in bucket:
-                    if candidate.term_set <= terms:
+                    if candidate <= terms:
                         counts[candidate] += 1
                         larger.append(candidate)
         return singles, larger

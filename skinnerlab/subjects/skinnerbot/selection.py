@@ -62,6 +62,7 @@ class Planner:
         self._compiled: dict[Conjunction, tuple[tuple[Predicate, TemporalTag, int], ...]] = {}
         self._needed: dict[Conjunction, frozenset[Predicate]] = {}
         self._recalled: dict[Conjunction, frozenset[Predicate]] = {}
+        self._prerequisites: dict[Conjunction, tuple[frozenset[Predicate], frozenset[Predicate]]] = {}
 
     def _terms(self, conjunction: Conjunction) -> tuple[tuple[Predicate, TemporalTag, int], ...]:
         compiled = self._compiled.get(conjunction)
@@ -104,6 +105,14 @@ class Planner:
             for predicate, tag, kind in compiled
             if kind == _SENSE and tag in (TemporalTag.PREV, TemporalTag.PAST)
         )
+
+    def prerequisites(self, conjunction: Conjunction) -> tuple[frozenset[Predicate], frozenset[Predicate]]:
+        """The stimuli a predictor needs true now, and those it needs remembered (at any age),
+        whatever the plan: a quick test that rejects most predictors before planning."""
+        found = self._prerequisites.get(conjunction)
+        if found is None:
+            found = self._prerequisites[conjunction] = (self.needed_now(conjunction), self._recalled[conjunction])
+        return found
 
     def plan(
         self, conjunction: Conjunction, memory: WorkingMemory, here: str, available: frozenset[Predicate]

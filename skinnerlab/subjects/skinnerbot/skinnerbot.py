@@ -330,8 +330,12 @@ class Skinnerbot(Subject):
         parameters: SkinnerbotParameters = self.parameters  # type: ignore[assignment]
         rules = parameters.deletion
         if len(successful) > 1:
+            # the best merit among the others: the top one's for all but the top one itself (who can
+            # never be displaced: its demerit is at least its merit)
+            ranked = sorted(successful, key=lambda p: p.merit, reverse=True)
+            top, second = ranked[0], ranked[1].merit
             for predictor in list(successful):
-                others = max((q.merit for q in successful if q is not predictor and q.alive), default=0.0)
+                others = second if predictor is top else top.merit
                 if (
                     predictor.alive
                     and predictor.applications >= rules.displace_min_applications
@@ -482,7 +486,8 @@ class Skinnerbot(Subject):
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
         merit times its own, discounted, A22), then a direct action before a requested one, then
         the least look-ahead."""
-        memory, plan = self.memory, self.planner.plan
+        memory, plan, prerequisites = self.memory, self.planner.plan, self.planner.prerequisites
+        now, remembered = memory.at(0), memory.remembered_now()
         self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
         goals: dict[int, list[ReinforcerState]] = {}
         for state in self.reinforcers.values():
@@ -493,6 +498,9 @@ class Skinnerbot(Subject):
             candidates: list[tuple] = []
             for state in goals[level]:
                 for predictor in state.predictors:
+                    needed, recalled = prerequisites(predictor.conjunction)
+                    if not needed <= now or (recalled and not recalled <= remembered):
+                        continue  # a stimulus it needs is absent: no plan can satisfy it
                     action, block, ahead = plan(predictor.conjunction, memory, here, available)
                     if action is not None:
                         rank = -predictor.merit
