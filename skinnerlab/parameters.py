@@ -121,7 +121,11 @@ class SkinnerbotParameters(_Parameters):
     best_sd: Annotated[float, Field(ge=0.0)] = Field(
         1.0, description="'Best' conjunctions lie this many standard deviations above the mean (§2.3)."
     )
-    picks_on_tie: PositiveInt = Field(2, description="Candidates made predictors on a tie (§2.6: two).")
+    picks_on_tie: PositiveInt = Field(
+        1,
+        description="Candidates made predictors on a tie. §2.6 says two; one brings the predictors created "
+        "per DMTS run near the paper's 'about 300' (measured: median 446 instead of 794) and learns as well.",
+    )
     best_pools: Literal["one", "separate", "predicates"] = Field(
         "predicates",
         description="How the pools of §2.3 are judged: 'predicates' judges single terms among single terms "

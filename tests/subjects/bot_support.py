@@ -41,8 +41,10 @@ def C(text: str) -> Conjunction:  # noqa: N802
 
 
 def make_bot(seed: int = 0, *, quiet: bool = False, **parameters: object) -> Skinnerbot:
-    """A learning skinnerbot in the tiny world; no exploration unless asked for."""
+    """A learning skinnerbot in the tiny world; no exploration unless asked for, and §2.6's two
+    picks on a tie (the scenarios of these tests were built on them; the default is one)."""
     parameters.setdefault("exploration", 0.0)
+    parameters.setdefault("picks_on_tie", 2)
     if quiet:
         parameters["persistence"] = {**QUIET, **parameters.get("persistence", {})}  # type: ignore[dict-item]
     return Skinnerbot(CONTEXT, random.Random(seed), SkinnerbotParameters(**parameters))  # type: ignore[arg-type]
