@@ -82,12 +82,12 @@ class ConjunctionRegistry:
         """
         counts = self.satisfied_count
         counts[NULL] += 1
-        single = self.single
+        known, single = self._single, self.single
         index = self._index
         singles: list[Conjunction] = []
         larger: list[Conjunction] = []
         for term in terms:
-            conjunction = single(term)
+            conjunction = known.get(term) or single(term)
             counts[conjunction] += 1
             singles.append(conjunction)
             bucket = index.get(term)

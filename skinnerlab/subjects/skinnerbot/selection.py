@@ -162,6 +162,7 @@ class Planner:
     ) -> Predicate | None:
         """The action now that makes every term hold at ``T+d``: ``_STAY`` if it must not move,
         ``_FREE`` if no action is needed, None if none will do."""
+        ages = memory.ages
         act_now: Predicate | None = None
         act_next: Predicate | None = None
         place_next: str | None = None
@@ -169,7 +170,8 @@ class Planner:
         for predicate, tag, kind in terms:
             if tag is TemporalTag.PAST:
                 # true at some step before T+d: remembered, or made true now (action) or at T+1 (place)
-                if memory.age_of(predicate, since=1 if kind == _ACTION else max(0, 1 - d)) is not None:
+                since = 1 if kind == _ACTION else max(0, 1 - d)
+                if any(age >= since for age in ages(predicate)):
                     continue
                 if kind == _ACTION and d >= 1:
                     if act_now is not None and act_now is not predicate:
@@ -184,7 +186,7 @@ class Planner:
                 continue
             j = d + _OFFSET[tag]
             if j < 0:
-                if not memory.retrievable(predicate, -j):
+                if -j not in ages(predicate):
                     return None
             elif j == 0:
                 if kind == _ACTION:

@@ -247,13 +247,13 @@ class Skinnerbot(Subject):
         for state in received:
             state.received_count += 1
             rewarded, excluded, own = state.rewarded, state.excluded, state.larger
-            rewarded[NULL] = rewarded.get(NULL, 0) + 1
+            rewarded[NULL] += 1
             for conjunction in singles:
                 if conjunction.terms[0] not in excluded:
-                    rewarded[conjunction] = rewarded.get(conjunction, 0) + 1
+                    rewarded[conjunction] += 1
             for conjunction in larger:
                 if conjunction in own:
-                    rewarded[conjunction] = rewarded.get(conjunction, 0) + 1
+                    rewarded[conjunction] += 1
         successes: dict[Predicate, list[LivePredictor]] = {}
         by_conjunction = self.by_conjunction
         for conjunction in satisfied:
