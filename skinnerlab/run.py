@@ -16,7 +16,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from skinnerlab.engine import ListSink, NullSink, RecordSink, simulate
-from skinnerlab.errors import did_you_mean
+from skinnerlab.errors import SkinnerlabError, did_you_mean
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override
 from skinnerlab.protocol.model import Protocol
 from skinnerlab.records import PredictorRecord, Record, StageRecord, StepRecord
@@ -160,6 +160,8 @@ def run_protocol(
         loaded = load_protocol(protocol, extra)
     model = loaded.protocol
     seed = model.seed if seed is None else seed
+    if not isinstance(seed, int) or seed < 0:
+        raise SkinnerlabError(f"a seed is a whole number ≥ 0, not {seed!r}")
     records = ListSink() if keep_records else None
     path: Path | None = None
     if trace:

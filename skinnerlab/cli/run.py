@@ -52,7 +52,9 @@ def stage_table(result: RunResult) -> Table:
 @reports_errors
 def run(
     protocol: Annotated[Path, typer.Argument(help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)],
-    seed: Annotated[int | None, typer.Option(help="The seed of every random choice (default: the protocol's).")] = None,
+    seed: Annotated[
+        int | None, typer.Option(min=0, help="The seed of every random choice (default: the protocol's).")
+    ] = None,
     subject: Annotated[
         str | None,
         typer.Option(help=f"Run another subject: {', '.join(SUBJECT_KINDS)} (default: the protocol's)."),
