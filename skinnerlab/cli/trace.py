@@ -12,6 +12,7 @@ import typer
 from skinnerlab.cli.app import app, reports_errors
 from skinnerlab.errors import TraceError
 from skinnerlab.trace import Trace, figure5, figure6, predictors_table, read_trace, summary, summary_table
+from skinnerlab.trace.across import expand_runs, summarize_traces, summary_table_across
 
 trace_app = typer.Typer(
     help="Inspect the MCAP trace of a run: steps and predictors as in the paper's Figures 4-6, and a summary.",
@@ -94,9 +95,22 @@ def predictors(
 @trace_app.command("summary")
 @reports_errors
 def summary_command(
-    path: Annotated[Path, typer.Argument(metavar="RUN.mcap", help="The trace.", show_default=False)],
+    path: Annotated[
+        Path,
+        typer.Argument(
+            metavar="RUN.mcap|DIR", help="The trace, or a directory: all its *.mcap, across seeds.", show_default=False
+        ),
+    ],
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
 ) -> None:
-    """Print the run's figures per stage: trials, steps, reinforcers, outcomes, accuracy."""
+    """Print a run's figures per stage (trials, steps, reinforcers, outcomes, accuracy), or a DIR's across seeds."""
+    if path.is_dir():
+        data = summarize_traces(expand_runs([path]))
+        for item in data["warnings"]:
+            print(f"warning: {item['path']}: {item['warning']}", file=sys.stderr)
+        if not data["traces"]:
+            raise TraceError(f"no trace in {path} could be read: {data['unreadable'][0]['error']}")
+        print(json.dumps(data, indent=2) if as_json else summary_table_across(data))
+        return
     figures = summary(_load(path))
     print(json.dumps(figures, indent=2) if as_json else summary_table(figures))

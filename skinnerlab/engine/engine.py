@@ -79,6 +79,7 @@ def simulate(
     trainer.begin(situation, assignments)
     box.set_devices(assignments)
     t = 0
+    recorded = -1  # the last step whose StepRecord was (being) written
     reason = "completed"
     try:
         while not trainer.finished:
@@ -99,6 +100,7 @@ def simulate(
                     f"not available (available: {', '.join(map(str, available)) or 'none'})"
                 )
             situation.action = action
+            recorded = t  # set first: a Ctrl-C during the write must not close the run before t
             write(
                 StepRecord.model_construct(
                     t=t,
@@ -128,7 +130,9 @@ def simulate(
             t += 1
     except KeyboardInterrupt:
         reason = "interrupted"
-    last = max(t - 1, 0)  # the last step that ran
+    # The last step that ran: a Ctrl-C between a step's record and the next step must not make
+    # the closing records go back in time.
+    last = max(t - 1, recorded, 0)
     if not trainer.finished:
         for record in trainer.abort(last, reason):
             write(record)

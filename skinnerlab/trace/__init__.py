@@ -7,6 +7,7 @@ into the paper's Figures 4-6 and a per-stage summary.
 
 from __future__ import annotations
 
+from skinnerlab.trace.across import summarize_traces, summary_table_across
 from skinnerlab.trace.reader import Trace, iter_records, read_trace
 from skinnerlab.trace.tables import figure5, figure6, predictors_alive, predictors_table, summary, summary_table
 from skinnerlab.trace.writer import TraceWriter
@@ -20,6 +21,8 @@ __all__ = [
     "predictors_alive",
     "predictors_table",
     "read_trace",
+    "summarize_traces",
     "summary",
     "summary_table",
+    "summary_table_across",
 ]

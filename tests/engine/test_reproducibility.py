@@ -179,3 +179,25 @@ def test_records_validate_against_their_models(kind) -> None:
     for record in records.records:
         if isinstance(record, kind):
             assert kind.model_validate(record.model_dump()) == record
+
+
+@pytest.mark.parametrize("where", ["StepRecord", "TrialRecord"])
+def test_a_ctrl_c_while_a_record_is_written_still_closes_the_run_in_time_order(where: str) -> None:
+    """A KeyboardInterrupt raised inside a sink's write (after the record landed) ends the run with
+    closing records that never go back in time, so the trace writer accepts them."""
+    from skinnerlab.engine import ListSink, simulate
+    from skinnerlab.protocol import load_protocol
+
+    class InterruptingSink(ListSink):
+        def write(self, record: object) -> None:
+            super().write(record)  # type: ignore[arg-type]
+            if type(record).__name__ == where and record.t >= 90:  # type: ignore[attr-defined]
+                raise KeyboardInterrupt
+
+    protocol = load_protocol("protocols/dmts.yaml", ["subject.kind=random"]).protocol
+    sink = InterruptingSink()
+    ending = simulate(protocol, sink, seed=0)
+    times = [record.t for record in sink.records]
+    assert ending.reason == "interrupted"
+    assert times == sorted(times)
+    assert type(sink.records[-1]).__name__ == "RunRecord"

@@ -1,0 +1,121 @@
+"""``skinnerlab plot ...``: draw runs as PNG or SVG (learning curve, cumulative record, live predictors, Figure 2)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from skinnerlab.cli.app import app, reports_errors
+from skinnerlab.errors import TraceError
+from skinnerlab.trace import Trace, read_trace
+from skinnerlab.trace.across import expand_runs
+
+plot_app = typer.Typer(
+    help="Plot runs as PNG or SVG (from the --out suffix): learning curves, cumulative records, predictors, Figure 2.",
+    no_args_is_help=True,
+)
+app.add_typer(plot_app, name="plot")
+
+Out = Annotated[
+    Path,
+    typer.Option("--out", "-o", metavar="FILE", help="The plot to write: a .png or .svg file.", show_default=False),
+]
+Run = Annotated[Path, typer.Argument(metavar="RUN.mcap", help="The trace.", show_default=False)]
+
+
+def _load(path: Path) -> Trace:
+    """Read a trace, its warnings (a truncated file, say) on stderr."""
+    trace = read_trace(path)
+    for warning in trace.warnings:
+        print(f"warning: {path}: {warning}", file=sys.stderr)
+    return trace
+
+
+def _load_runs(runs: list[Path]) -> list[Trace]:
+    """The traces named and in the directories named; in a directory an unreadable one is skipped, with a warning."""
+    traces = []
+    for run in runs:
+        if not run.is_dir():
+            traces.append(_load(run))
+            continue
+        for path in expand_runs([run]):
+            try:
+                traces.append(_load(path))
+            except TraceError as error:
+                print(f"warning: skipped {error}", file=sys.stderr)
+    if not traces:
+        raise TraceError(f"no trace in {', '.join(map(str, runs))} could be read")
+    return traces
+
+
+def _wrote(out: Path) -> None:
+    """Say where the plot went."""
+    print(f"plot: {out}")
+
+
+@plot_app.command("learning-curve")
+@reports_errors
+def learning_curve_command(
+    runs: Annotated[
+        list[Path],
+        typer.Argument(metavar="RUNS...", help="Traces, or directories of *.mcap traces.", show_default=False),
+    ],
+    out: Out,
+    block: Annotated[int, typer.Option("--block", metavar="N", min=1, help="Trials per block.")] = 10,
+) -> None:
+    """Accuracy per block of trials: one line per seed, the median bold, stage boundaries marked."""
+    from skinnerlab.plots import learning_curve, plot_format  # matplotlib loads only when plotting
+
+    plot_format(out)  # a wrong suffix fails before any trace is read
+    learning_curve(_load_runs(runs), out, block=block)
+    _wrote(out)
+
+
+@plot_app.command("cumulative")
+@reports_errors
+def cumulative_command(
+    run: Run,
+    out: Out,
+    response: Annotated[
+        str | None,
+        typer.Option(
+            "--response", metavar="ACTION", help="The action to count (default: the most frequent one not a GOTO)."
+        ),
+    ] = None,
+) -> None:
+    """A cumulative record: responses over time, a mark at each primary reinforcer, as operant labs draw it."""
+    from skinnerlab.plots import cumulative_record, plot_format
+
+    plot_format(out)
+    cumulative_record(_load(run), out, response=response)
+    _wrote(out)
+
+
+@plot_app.command("predictors")
+@reports_errors
+def predictors_command(run: Run, out: Out) -> None:
+    """The number of live predictors per consequent over the run."""
+    from skinnerlab.plots import live_predictors, plot_format
+
+    plot_format(out)
+    live_predictors(_load(run), out)
+    _wrote(out)
+
+
+@plot_app.command("merit")
+@reports_errors
+def merit_command(
+    out: Out,
+    rate: Annotated[
+        float, typer.Option("--rate", metavar="R", min=0.0, max=1.0, help="The true reward rate r/n.")
+    ] = 0.5,
+    samples: Annotated[int, typer.Option("--samples", metavar="N", min=1, help="Samples n up to N.")] = 100,
+) -> None:
+    """The paper's Figure 2: merit and demerit converge on the true reward rate as samples grow."""
+    from skinnerlab.plots import merit_demerit
+
+    merit_demerit(out, rate=rate, max_samples=samples)
+    _wrote(out)

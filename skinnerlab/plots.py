@@ -1,0 +1,350 @@
+"""Plots of runs as PNG or SVG: learning curves, cumulative records, live predictors, the paper's Figure 2.
+
+Pure functions of traces (or of nothing but numbers, for Figure 2) and a target file, whose
+suffix picks the format. They draw on a bare :class:`matplotlib.figure.Figure` with the Agg
+canvas, never pyplot's global state, so they work headless, in threads and inside notebooks
+without changing the backend. Each returns the figure it saved, for tests and restyling.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+from collections import Counter
+from collections.abc import Sequence
+from pathlib import Path
+
+from matplotlib import rc_context
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.path import Path as Path_
+from matplotlib.transforms import blended_transform_factory
+
+from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.records import TrialRecord
+from skinnerlab.subjects.skinnerbot.merit import demerit, merit
+from skinnerlab.trace.reader import Trace
+from skinnerlab.trace.tables import accuracy
+
+__all__ = [
+    "FORMATS",
+    "cumulative_record",
+    "default_response",
+    "learning_curve",
+    "live_predictors",
+    "merit_demerit",
+    "merit_demerit_curves",
+    "plot_format",
+]
+
+FORMATS = {".png": "png", ".svg": "svg"}
+"""The file suffixes the plots can be written as, and matplotlib's name for each format."""
+
+_SEEDS = "#6a8fbf"
+_MEDIAN = "#143d73"
+_REINFORCER = "#c0392b"
+_STAGE = "#888888"
+_PIP = Path_([(0.0, 0.0), (0.45, -1.0)], [Path_.MOVETO, Path_.LINETO])
+"""A reinforcer's mark on a cumulative record: a short stroke down and to the right, as the pen deflects."""
+
+
+def plot_format(path: Path | str) -> str:
+    """The output format named by the file's suffix, or a SkinnerlabError for a suffix we cannot write."""
+    path = Path(path)
+    found = FORMATS.get(path.suffix.lower())
+    if found is None:
+        raise SkinnerlabError(f"cannot write a plot as {path.name!r}: give a file ending in {' or '.join(FORMATS)}")
+    return found
+
+
+def _figure(width: float = 8.0, height: float = 4.5) -> tuple[Figure, Axes]:
+    """A new figure with one set of axes on the Agg canvas (no pyplot, no global state)."""
+    figure = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot()
+    axes.grid(True, color="#e4e4e4", linewidth=0.6)
+    axes.set_axisbelow(True)
+    return figure, axes
+
+
+def _save(figure: Figure, path: Path | str) -> Figure:
+    """Write the figure to ``path`` (parent directories made), in the format of its suffix."""
+    path = Path(path)
+    kind = plot_format(path)
+    metadata = {"Date": None} if kind == "svg" else {}  # no clock time: the same trace gives the same file
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with rc_context({"svg.hashsalt": "skinnerlab"}):
+            figure.savefig(path, format=kind, dpi=150, metadata=metadata)
+    except OSError as error:
+        raise SkinnerlabError(f"cannot write {path}: {error.strerror or error}") from None
+    return figure
+
+
+def _who(trace: Trace) -> str:
+    """``dmts seed 3`` for a title, from the trace's metadata (or its file name)."""
+    run = trace.run_metadata
+    protocol = run.get("protocol") or trace.path.stem
+    seed = run.get("seed")
+    return f"{protocol} seed {seed}" if seed else protocol
+
+
+def _mark_stages(axes: Axes, starts: Sequence[tuple[float, str]], end: float) -> None:
+    """Dotted vertical lines where stages begin, each stage's name above the axes at its start."""
+    if not starts:
+        return
+    on_top = blended_transform_factory(axes.transData, axes.transAxes)
+    low = starts[0][0]
+    spans = [(starts[n + 1][0] if n + 1 < len(starts) else end) - start for n, (start, _) in enumerate(starts)]
+    narrow = any(span < 0.15 * (end - low) for span in spans)  # names would overlap if written flat
+    for number, (start, name) in enumerate(starts):
+        if number:
+            axes.axvline(start, color=_STAGE, linestyle=":", linewidth=1.0, zorder=1)
+        axes.text(
+            start,
+            1.015,
+            f" {name}",
+            transform=on_top,
+            ha="left",
+            va="bottom",
+            fontsize=8,
+            color="#444444",
+            rotation=45 if narrow else 0,
+            rotation_mode="anchor",
+        )
+
+
+def _stage_starts_in_steps(trace: Trace) -> list[tuple[float, str]]:
+    """Where each stage (each entry into one) began, in steps: the first step of each run of steps."""
+    starts: list[tuple[float, str]] = []
+    previous = None
+    for step in trace.steps:
+        if step.stage != previous:
+            starts.append((step.t, step.stage))
+            previous = step.stage
+    return starts
+
+
+def _segments(trials: Sequence[TrialRecord]) -> list[list[TrialRecord]]:
+    """The trials cut where the stage changes, so no block of trials straddles two stages."""
+    segments: list[list[TrialRecord]] = []
+    for trial in trials:
+        if segments and segments[-1][-1].stage == trial.stage:
+            segments[-1].append(trial)
+        else:
+            segments.append([trial])
+    return segments
+
+
+def _protocols(traces: Sequence[Trace]) -> str:
+    """The protocols of these traces for a title (normally just one)."""
+    names = dict.fromkeys(trace.run_metadata.get("protocol") or trace.path.stem for trace in traces)
+    return ", ".join(names)
+
+
+def learning_curve(traces: Sequence[Trace], path: Path | str, *, block: int = 10) -> Figure:
+    """Accuracy per block of trials, a thin line per seed and the median bold, stages marked (learning at a glance).
+
+    Blocks are counted within each stage, and the median is taken across seeds block by block; a
+    block with no correct or incorrect trial (only omissions) leaves a gap.
+    """
+    path = Path(path)
+    plot_format(path)
+    if block < 1:
+        raise SkinnerlabError(f"a block must hold at least one trial, not {block}")
+    if not any(trace.trials for trace in traces):
+        raise TraceError("no trials to plot: " + (", ".join(str(t.path) for t in traces) or "no traces given"))
+
+    figure, axes = _figure()
+    points: dict[tuple[int, str, int], list[tuple[float, float]]] = {}
+    starts: dict[tuple[int, str], list[float]] = {}
+    last_trial = 0
+    drawn = 0
+    for trace in traces:
+        if not trace.trials:
+            continue
+        xs: list[float] = []
+        ys: list[float] = []
+        for number, segment in enumerate(_segments(trace.trials)):
+            starts.setdefault((number, segment[0].stage), []).append(segment[0].trial - 0.5)
+            for k in range(0, len(segment), block):
+                chunk = segment[k : k + block]
+                x = (chunk[0].trial + chunk[-1].trial) / 2
+                value = accuracy(chunk)
+                xs.append(x)
+                ys.append(float("nan") if value is None else value)
+                if value is not None:
+                    points.setdefault((number, segment[0].stage, k), []).append((x, value))
+            xs.append(float("nan"))  # a break in the line between stages
+            ys.append(float("nan"))
+        last_trial = max(last_trial, trace.trials[-1].trial)
+        label = f"each seed (n = {sum(1 for t in traces if t.trials)})" if not drawn else None
+        seed = trace.run_metadata.get("seed") or trace.path.stem
+        axes.plot(
+            xs, ys, color=_SEEDS, linewidth=0.9, marker="o", markersize=2.5, alpha=0.6, label=label, gid=f"seed {seed}"
+        )
+        drawn += 1
+
+    median_x, median_y = [], []
+    previous_segment = None
+    for (number, _, _), found in sorted(points.items()):
+        if previous_segment is not None and number != previous_segment:
+            median_x.append(float("nan"))
+            median_y.append(float("nan"))
+        previous_segment = number
+        median_x.append(statistics.median(x for x, _ in found))
+        median_y.append(statistics.median(y for _, y in found))
+    axes.plot(median_x, median_y, color=_MEDIAN, linewidth=2.4, marker="o", markersize=3.5, label="median")
+
+    boundaries = [(statistics.median(xs), name) for (_, name), xs in sorted(starts.items())]
+    axes.set_xlim(0.5, last_trial + 0.5)
+    _mark_stages(axes, boundaries, last_trial + 0.5)
+    axes.set_ylim(-0.03, 1.05)
+    axes.set_xlabel("trial")
+    axes.set_ylabel(f"accuracy per block of {block} trials\n(correct / (correct + incorrect))")
+    figure.suptitle(f"{_protocols(traces)}: learning curve")
+    axes.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    return _save(figure, path)
+
+
+def _primary_reinforcers(trace: Trace) -> set[str] | None:
+    """The box's primary reinforcers, from the resolved protocol attached to the trace (None: unknown)."""
+    resolved = trace.attachments.get("protocol.resolved.json")
+    if resolved is None:
+        return None
+    try:
+        reinforcers = json.loads(resolved)["box"]["reinforcers"]
+        return {name for name, spec in reinforcers.items() if spec.get("primary", True)}
+    except (ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
+def default_response(trace: Trace) -> str:
+    """The response a cumulative record counts by default: the most frequent action that is not a GOTO."""
+    actions = Counter(step.action for step in trace.steps if step.action is not None)
+    if not actions:
+        raise TraceError(f"{trace.path} has no actions to count")
+    others = Counter({action: count for action, count in actions.items() if not action.startswith("GOTO(")})
+    return (others or actions).most_common(1)[0][0]
+
+
+def cumulative_record(trace: Trace, path: Path | str, *, response: str | None = None) -> Figure:
+    """Responses over time as a cumulative recorder draws them, a pip on the curve at each primary reinforcer.
+
+    ``response`` is the action to count (its text, e.g. ``PRESS(bar)``); by default the most
+    frequent action other than GOTO. Stage boundaries are marked.
+    """
+    path = Path(path)
+    plot_format(path)
+    if not trace.steps:
+        raise TraceError(f"{trace.path} has no steps")
+    if response is None:
+        response = default_response(trace)
+    else:
+        known = {action for step in trace.steps for action in (*step.available, step.action) if action}
+        if response not in known:
+            raise TraceError(f"{response} is never an action in {trace.path}" + did_you_mean(response, sorted(known)))
+    primary = _primary_reinforcers(trace)
+    times: list[int] = []
+    counts: list[int] = []
+    pips_t: list[int] = []
+    pips_y: list[int] = []
+    total = 0
+    for step in trace.steps:
+        total += step.action == response
+        times.append(step.t)
+        counts.append(total)
+        if any(primary is None or name in primary for name in step.received):
+            pips_t.append(step.t)
+            pips_y.append(total)
+
+    figure, axes = _figure()
+    axes.step(times, counts, where="post", color="black", linewidth=1.1, label=f"cumulative {response}")
+    reinforcers = sorted({name for step in trace.steps for name in step.received if primary is None or name in primary})
+    axes.plot(
+        pips_t,
+        pips_y,
+        linestyle="none",
+        marker=_PIP,
+        markersize=7,
+        markeredgewidth=1.1,
+        color=_REINFORCER,
+        label=f"primary reinforcer ({', '.join(reinforcers) or 'none'})",
+    )
+    end = trace.steps[-1].t + 1
+    axes.set_xlim(trace.steps[0].t, end)
+    axes.set_ylim(0, max(total, 1) * 1.05)
+    _mark_stages(axes, _stage_starts_in_steps(trace), end)
+    axes.set_xlabel("time (steps)")
+    axes.set_ylabel(f"cumulative {response} responses")
+    figure.suptitle(f"{_who(trace)}: cumulative record")
+    axes.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    return _save(figure, path)
+
+
+def live_predictors(trace: Trace, path: Path | str) -> Figure:
+    """The number of live predictors per consequent over time, from the created and deleted events."""
+    path = Path(path)
+    plot_format(path)
+    events = [record for record in trace.predictors if record.event in ("created", "deleted")]
+    if not events:
+        subject = trace.run_metadata.get("subject")
+        why = f" (its subject, {subject}, makes none)" if subject else ""
+        raise TraceError(f"{trace.path} has no predictor records{why}")
+    end = max(trace.steps[-1].t + 1 if trace.steps else 0, events[-1].t + 1)
+    alive: dict[str, set[int]] = {}
+    series: dict[str, tuple[list[int], list[int]]] = {}
+    for record in events:
+        ids = alive.setdefault(record.consequent, set())
+        xs, ys = series.setdefault(record.consequent, ([0], [0]))
+        if record.event == "created":
+            ids.add(record.id)
+        else:
+            ids.discard(record.id)
+        xs.append(record.t)
+        ys.append(len(ids))
+
+    figure, axes = _figure(9.0, 4.8)
+    colors = [f"C{number % 10}" for number in range(len(series))]
+    for (consequent, (xs, ys)), color in zip(series.items(), colors, strict=True):
+        axes.step([*xs, end], [*ys, ys[-1]], where="post", color=color, linewidth=1.3, label=consequent)
+    axes.set_xlim(0, end)
+    axes.set_ylim(bottom=0)
+    _mark_stages(axes, _stage_starts_in_steps(trace), end)
+    axes.set_xlabel("time (steps)")
+    axes.set_ylabel("live predictors")
+    total = sum(len(ids) for ids in alive.values())
+    figure.suptitle(f"{_who(trace)}: live predictors per consequent ({total} at the end)")
+    axes.legend(title="consequent", loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, title_fontsize=8)
+    return _save(figure, path)
+
+
+def merit_demerit_curves(rate: float = 0.5, max_samples: int = 100) -> tuple[list[int], list[float], list[float]]:
+    """For n = 1..max_samples and r = round(rate·n): n, merit M(r, n) and demerit D(r, n) (Figure 2's data)."""
+    if not 0.0 <= rate <= 1.0:
+        raise SkinnerlabError(f"a reward rate lies between 0 and 1, not {rate}")
+    if max_samples < 1:
+        raise SkinnerlabError(f"the number of samples must be at least 1, not {max_samples}")
+    ns = list(range(1, max_samples + 1))
+    rs = [round(rate * n) for n in ns]
+    return ns, [merit(r, n) for r, n in zip(rs, ns, strict=True)], [demerit(r, n) for r, n in zip(rs, ns, strict=True)]
+
+
+def merit_demerit(path: Path | str, *, rate: float = 0.5, max_samples: int = 100) -> Figure:
+    """The paper's Figure 2: merit and demerit, lower and upper bounds on the reward rate, close in on it as n grows."""
+    path = Path(path)
+    plot_format(path)
+    ns, merits, demerits = merit_demerit_curves(rate, max_samples)
+    figure, axes = _figure()
+    axes.fill_between(ns, merits, demerits, color="#dfe8f3", label="uncertainty (demerit − merit)")
+    axes.plot(ns, demerits, color="#b03a2e", linewidth=1.8, label=r"demerit $D(r,n)=\min(1,\ r/n+(n-r)/0.7n^2)$")
+    axes.plot(ns, merits, color=_MEDIAN, linewidth=1.8, label=r"merit $M(r,n)=r/n\cdot\max(0.2,\ 1-1.175/n)$")
+    axes.axhline(rate, color="black", linestyle="--", linewidth=1.1, label=f"true reward rate {rate:g}")
+    axes.set_xlim(0, max_samples)
+    axes.set_ylim(0, 1.02)
+    axes.set_xlabel("samples n (times the conjunction was true)")
+    axes.set_ylabel("estimated reward rate")
+    axes.set_title(f"Figure 2: merit and demerit converge on the true rate (r = round({rate:g}·n))")
+    axes.legend(loc="upper right", fontsize=8, framealpha=0.95)
+    return _save(figure, path)

@@ -1,0 +1,114 @@
+"""`skinnerlab plot learning-curve|cumulative|predictors|merit`: files written, directories of runs, errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from skinnerlab.cli import app
+from skinnerlab.run import run_protocol
+
+DMTS = Path(__file__).resolve().parents[2] / "protocols" / "dmts.yaml"
+SHORT = ["stages.magazine.trials=3", "stages.switch-press.trials=4", "stages.light-poke.trials=4"]
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A directory of two short DMTS runs of the skinnerbot."""
+    folder = tmp_path_factory.mktemp("runs")
+    for seed in (0, 1):
+        run_protocol(DMTS, seed=seed, overrides=SHORT, out=folder / f"dmts-seed{seed}.mcap", max_steps=700)
+    return folder
+
+
+def check_png(path: Path) -> None:
+    """The file is a PNG with something in it."""
+    data = path.read_bytes()
+    assert data.startswith(PNG) and len(data) > 10_000
+
+
+@pytest.mark.parametrize(
+    "arguments",
+    [
+        ["learning-curve", "{runs}", "--block", "3"],
+        ["learning-curve", "{runs}/dmts-seed0.mcap", "{runs}/dmts-seed1.mcap"],
+        ["cumulative", "{runs}/dmts-seed0.mcap"],
+        ["cumulative", "{runs}/dmts-seed0.mcap", "--response", "PRESS(switch1)"],
+        ["predictors", "{runs}/dmts-seed1.mcap"],
+        ["merit", "--rate", "0.25"],
+    ],
+)
+def test_each_plot_is_written(runner: CliRunner, runs: Path, tmp_path: Path, arguments: list[str]) -> None:
+    out = tmp_path / "plot.png"
+    result = runner.invoke(app, ["plot", *(a.format(runs=runs) for a in arguments), "--out", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout == f"plot: {out}\n"
+    assert result.stderr == ""
+    check_png(out)
+
+
+def test_svg_from_the_suffix(runner: CliRunner, tmp_path: Path) -> None:
+    out = tmp_path / "figure2.svg"
+    result = runner.invoke(app, ["plot", "merit", "-o", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert "<svg" in out.read_text(encoding="utf-8")
+
+
+def test_a_wrong_suffix_is_an_error(runner: CliRunner, runs: Path, tmp_path: Path) -> None:
+    for arguments in (["learning-curve", str(runs)], ["merit"], ["predictors", str(runs / "dmts-seed0.mcap")]):
+        result = runner.invoke(app, ["plot", *arguments, "--out", str(tmp_path / "plot.jpg")])
+        assert result.exit_code == 1
+        assert result.stderr == "error: cannot write a plot as 'plot.jpg': give a file ending in .png or .svg\n"
+        assert "Traceback" not in result.stdout + result.stderr
+
+
+def test_an_unreadable_trace_in_a_directory_is_skipped(runner: CliRunner, runs: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    (folder / "a.mcap").write_bytes((runs / "dmts-seed0.mcap").read_bytes())
+    (folder / "b.mcap").write_text("not a trace")
+    out = tmp_path / "lc.png"
+    result = runner.invoke(app, ["plot", "learning-curve", str(folder), "--out", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == f"warning: skipped {folder / 'b.mcap'} is not an MCAP trace file\n"
+    check_png(out)
+    # ...but one named on its own is an error
+    result = runner.invoke(app, ["plot", "learning-curve", str(folder / "b.mcap"), "--out", str(out)])
+    assert result.exit_code == 1
+    assert result.stderr == f"error: {folder / 'b.mcap'} is not an MCAP trace file\n"
+
+
+def test_errors_without_tracebacks(runner: CliRunner, runs: Path, tmp_path: Path) -> None:
+    out = str(tmp_path / "plot.png")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    cases = [
+        (["learning-curve", str(empty)], f"error: {empty} holds no *.mcap traces\n"),
+        (["cumulative", str(tmp_path / "nope.mcap")], f"error: {tmp_path / 'nope.mcap'}: no such file\n"),
+        (
+            ["cumulative", str(runs / "dmts-seed0.mcap"), "--response", "PRESS(switch3)"],
+            f"error: PRESS(switch3) is never an action in {runs / 'dmts-seed0.mcap'}; did you mean 'PRESS(switch",
+        ),
+    ]
+    for arguments, message in cases:
+        result = runner.invoke(app, ["plot", *arguments, "--out", out])
+        assert result.exit_code == 1, arguments
+        assert result.stderr.startswith(message)
+        assert "Traceback" not in result.stdout + result.stderr
+
+
+@pytest.mark.parametrize("arguments", [["merit", "--rate", "1.5"], ["learning-curve", "x.mcap", "--block", "0"]])
+def test_bad_values_are_usage_errors(runner: CliRunner, tmp_path: Path, arguments: list[str]) -> None:
+    result = runner.invoke(app, ["plot", *arguments, "--out", str(tmp_path / "plot.png")])
+    assert result.exit_code == 2
+
+
+def test_help(runner: CliRunner) -> None:
+    result = runner.invoke(app, ["plot", "--help"])
+    assert result.exit_code == 0
+    assert all(name in result.stdout for name in ("learning-curve", "cumulative", "predictors", "merit"))
+    result = runner.invoke(app, ["--help"])
+    assert "plot" in result.stdout

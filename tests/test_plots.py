@@ -1,0 +1,164 @@
+"""Plots: each writes a real PNG and SVG, draws the trace's numbers, and refuses a format it cannot write."""
+
+from __future__ import annotations
+
+import statistics
+from collections import Counter
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from matplotlib.figure import Figure
+
+from skinnerlab import plots
+from skinnerlab.errors import SkinnerlabError, TraceError
+from skinnerlab.run import run_protocol
+from skinnerlab.subjects.skinnerbot.merit import demerit, merit
+from skinnerlab.trace import Trace, predictors_alive, read_trace
+from skinnerlab.trace.tables import accuracy
+
+DMTS = Path(__file__).resolve().parents[1] / "protocols" / "dmts.yaml"
+SHORT = [
+    "stages.magazine.trials=3",
+    "stages.switch-press.trials=4",
+    "stages.light-poke.trials=4",
+    "stages.delayed-match.trials=25",
+]
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def traces(tmp_path_factory: pytest.TempPathFactory) -> list[Trace]:
+    """Three short DMTS runs of the skinnerbot (the third cut short by max_steps)."""
+    folder = tmp_path_factory.mktemp("runs")
+    found = []
+    for seed, max_steps in [(0, None), (1, None), (2, 600)]:
+        result = run_protocol(DMTS, seed=seed, overrides=SHORT, out=folder / f"s{seed}.mcap", max_steps=max_steps)
+        assert result.trace is not None
+        found.append(read_trace(result.trace))
+    return found
+
+
+def every_plot(traces: list[Trace]) -> dict[str, Callable[[Path], Figure]]:
+    """Each plot, as a function of the file to write."""
+    return {
+        "learning_curve": lambda path: plots.learning_curve(traces, path, block=5),
+        "cumulative_record": lambda path: plots.cumulative_record(traces[0], path),
+        "live_predictors": lambda path: plots.live_predictors(traces[0], path),
+        "merit_demerit": lambda path: plots.merit_demerit(path),
+    }
+
+
+NAMES = ["learning_curve", "cumulative_record", "live_predictors", "merit_demerit"]
+
+
+def line(figure: Figure, label: str):
+    """The line of the figure's axes with this legend label."""
+    (found,) = [item for item in figure.axes[0].get_lines() if item.get_label() == label]
+    return found
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_writes_a_png_and_an_svg(traces: list[Trace], tmp_path: Path, name: str) -> None:
+    draw = every_plot(traces)[name]
+    png, svg = tmp_path / "out" / f"{name}.png", tmp_path / f"{name}.SVG"
+    draw(png)  # the missing directory is made
+    draw(svg)
+    data = png.read_bytes()
+    assert data.startswith(PNG) and len(data) > 10_000
+    text = svg.read_text(encoding="utf-8")
+    assert "<svg" in text and len(text) > 10_000
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_a_wrong_suffix_is_refused(traces: list[Trace], tmp_path: Path, name: str) -> None:
+    path = tmp_path / f"{name}.pdf"
+    with pytest.raises(SkinnerlabError, match=r"\.png or \.svg"):
+        every_plot(traces)[name](path)
+    assert not path.exists()
+
+
+def test_the_same_plot_gives_the_same_svg(traces: list[Trace], tmp_path: Path) -> None:
+    plots.learning_curve(traces, tmp_path / "a.svg")
+    plots.learning_curve(traces, tmp_path / "b.svg")
+    assert (tmp_path / "a.svg").read_bytes() == (tmp_path / "b.svg").read_bytes()
+
+
+def test_merit_demerit_draws_merit_and_demerit(tmp_path: Path) -> None:
+    figure = plots.merit_demerit(tmp_path / "figure2.png", rate=0.7, max_samples=40)
+    ns = list(range(1, 41))
+    rs = [round(0.7 * n) for n in ns]
+    merits = [merit(r, n) for r, n in zip(rs, ns, strict=True)]
+    demerits = [demerit(r, n) for r, n in zip(rs, ns, strict=True)]
+    lines = {item.get_label().split()[0]: item for item in figure.axes[0].get_lines()}
+    assert list(lines["merit"].get_xdata()) == ns
+    assert list(lines["merit"].get_ydata()) == merits
+    assert list(lines["demerit"].get_ydata()) == demerits
+    assert list(lines["true"].get_ydata()) == [0.7, 0.7]
+    assert plots.merit_demerit_curves(0.7, 40) == (ns, merits, demerits)
+    assert abs(merits[-1] - 0.7) < 0.05 and abs(demerits[-1] - 0.7) < 0.05  # they converge on the rate
+
+
+@pytest.mark.parametrize(("rate", "samples"), [(-0.1, 10), (1.5, 10), (0.5, 0)])
+def test_merit_demerit_bad_arguments(tmp_path: Path, rate: float, samples: int) -> None:
+    with pytest.raises(SkinnerlabError):
+        plots.merit_demerit(tmp_path / "f.png", rate=rate, max_samples=samples)
+
+
+def test_learning_curve_median_is_blockwise(traces: list[Trace], tmp_path: Path) -> None:
+    figure = plots.learning_curve(traces, tmp_path / "lc.png", block=5)
+    seeds = [item.get_gid() for item in figure.axes[0].get_lines() if (item.get_gid() or "").startswith("seed")]
+    assert seeds == ["seed 0", "seed 1", "seed 2"]
+    median = line(figure, "median")
+    first_match = []  # the first block of delayed-match trials in each trace
+    for trace in traces:
+        stage = [trial for trial in trace.trials if trial.stage == "delayed-match"]
+        first_match.append(accuracy(stage[:5]))
+    ys = list(median.get_ydata())
+    xs = list(median.get_xdata())
+    start = next(trial.trial for trial in traces[0].trials if trial.stage == "delayed-match")
+    assert ys[xs.index(start + 2)] == statistics.median(v for v in first_match if v is not None)
+    labels = [text.get_text().strip() for text in figure.axes[0].texts]
+    assert labels == ["magazine", "switch-press", "light-poke", "delayed-match"]
+
+
+def test_learning_curve_refuses_bad_blocks_and_no_trials(traces: list[Trace], tmp_path: Path) -> None:
+    with pytest.raises(SkinnerlabError, match="at least one trial"):
+        plots.learning_curve(traces, tmp_path / "lc.png", block=0)
+    with pytest.raises(TraceError, match="no trials"):
+        plots.learning_curve([], tmp_path / "lc.png")
+
+
+def test_cumulative_record_counts_the_response(traces: list[Trace], tmp_path: Path) -> None:
+    trace = traces[0]
+    actions = Counter(step.action for step in trace.steps if step.action and not step.action.startswith("GOTO("))
+    response = actions.most_common(1)[0][0]
+    assert plots.default_response(trace) == response
+    figure = plots.cumulative_record(trace, tmp_path / "cr.png")
+    curve = line(figure, f"cumulative {response}")
+    assert curve.get_ydata()[-1] == actions[response]
+    pips = line(figure, "primary reinforcer (RECEIVE(water))")
+    assert len(pips.get_xdata()) == sum(1 for step in trace.steps if step.received)
+    figure = plots.cumulative_record(trace, tmp_path / "cr.svg", response="PRESS(switch1)")
+    assert line(figure, "cumulative PRESS(switch1)").get_ydata()[-1] == sum(
+        step.action == "PRESS(switch1)" for step in trace.steps
+    )
+    with pytest.raises(TraceError, match=r"never an action .*; did you mean 'PRESS\(switch[12]\)'\?"):
+        plots.cumulative_record(trace, tmp_path / "cr.png", response="PRESS(switch3)")
+
+
+def test_live_predictors_end_with_the_predictors_alive(traces: list[Trace], tmp_path: Path) -> None:
+    trace = traces[1]
+    figure = plots.live_predictors(trace, tmp_path / "lp.png")
+    alive = Counter(record.consequent for record in predictors_alive(trace))
+    drawn = {str(item.get_label()): item.get_ydata()[-1] for item in figure.axes[0].get_lines()}
+    drawn = {label: count for label, count in drawn.items() if not label.startswith("_")}  # not the stage lines
+    assert {name: count for name, count in drawn.items() if count} == dict(alive)
+    assert set(drawn) == {record.consequent for record in trace.predictors}
+
+
+def test_live_predictors_of_a_subject_that_makes_none(tmp_path: Path) -> None:
+    result = run_protocol(DMTS, seed=0, subject="random", out=tmp_path / "random.mcap", max_steps=200)
+    assert result.trace is not None
+    with pytest.raises(TraceError, match="no predictor records"):
+        plots.live_predictors(read_trace(result.trace), tmp_path / "lp.png")

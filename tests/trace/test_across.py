@@ -1,0 +1,185 @@
+"""Summaries across seeds: medians and ranges match the per-trace summaries, bad files are listed, JSON-ready."""
+
+from __future__ import annotations
+
+import json
+import statistics
+from pathlib import Path
+
+import pytest
+
+from skinnerlab.records import Record, RunRecord, StageRecord, StepRecord, TrialRecord
+from skinnerlab.run import run_protocol
+from skinnerlab.trace import TraceWriter, read_trace, summarize_traces, summary, summary_table_across
+from skinnerlab.trace.across import expand_runs, protocol_stages
+
+DMTS = Path(__file__).resolve().parents[2] / "protocols" / "dmts.yaml"
+SHORT = [
+    "stages.magazine.trials=3",
+    "stages.switch-press.trials=4",
+    "stages.light-poke.trials=4",
+    "stages.delayed-match.trials=25",
+]
+STAGES = ["magazine", "switch-press", "light-poke", "delayed-match"]
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
+    """Three short DMTS runs of the skinnerbot: seeds 0 and 1 complete, seed 2 is cut short by max_steps."""
+    folder = tmp_path_factory.mktemp("runs")
+    paths = []
+    for seed, max_steps in [(0, None), (1, None), (2, 600)]:
+        result = run_protocol(DMTS, seed=seed, overrides=SHORT, out=folder / f"s{seed}.mcap", max_steps=max_steps)
+        assert result.trace is not None
+        paths.append(result.trace)
+    return paths
+
+
+def spread(values: list) -> dict:
+    """What the summary should say of these values: median, min and max of those not None."""
+    known = [value for value in values if value is not None]
+    return {"median": statistics.median(known), "min": min(known), "max": max(known)}
+
+
+def test_figures_match_the_per_trace_summaries(runs: list[Path]) -> None:
+    data = summarize_traces(runs)
+    singles = [summary(read_trace(path)) for path in runs]
+    assert data["protocol"] == "dmts"
+    assert data["seeds"] == [0, 1, 2]
+    assert data["traces"] == 3
+    assert data["unreadable"] == []
+    assert data["completed_every_stage"] == 2  # seed 2 stopped at max_steps
+    assert [stage["name"] for stage in data["stages"]] == STAGES
+    for stage in data["stages"]:
+        entries = [next(s for s in single["stages"] if s["name"] == stage["name"]) for single in singles]
+        assert stage["reached"] == 3
+        assert stage["trials"] == spread([entry["trials"] for entry in entries])
+        assert stage["steps"] == spread([entry["steps"] for entry in entries])
+        last = [entry["accuracy_last_20"] for entry in entries]
+        assert stage["accuracy_last_20"] == {**spread(last), "values": last}
+    totals = [single["predictors_created"]["total"] for single in singles]
+    assert data["predictors_created"]["total"] == spread(totals)
+    by_consequent = data["predictors_created"]["by_consequent"]
+    for consequent, median in by_consequent.items():
+        assert median == statistics.median(s["predictors_created"]["by_consequent"].get(consequent, 0) for s in singles)
+    assert set(by_consequent) == {name for s in singles for name in s["predictors_created"]["by_consequent"]}
+
+
+def test_the_protocols_stages_come_from_the_attached_protocol(runs: list[Path]) -> None:
+    assert protocol_stages(read_trace(runs[0])) == STAGES
+    assert summarize_traces(runs)["stages"][3]["trials"]["min"] == 5  # seed 2 reached trial 5 of 25
+
+
+def test_an_unreadable_file_is_listed_not_fatal(runs: list[Path], tmp_path: Path) -> None:
+    bad = tmp_path / "bad.mcap"
+    bad.write_text("not a trace")
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(runs[0].read_bytes()[:4000])
+    data = summarize_traces([*runs, bad, tmp_path / "missing.mcap", cut])
+    assert data["traces"] == 4
+    assert data["unreadable"] == [
+        {"path": str(bad), "error": f"{bad} is not an MCAP trace file"},
+        {"path": str(tmp_path / "missing.mcap"), "error": f"{tmp_path / 'missing.mcap'}: no such file"},
+    ]
+    assert [item["path"] for item in data["warnings"]] == [str(cut)]
+    assert "truncated" in data["warnings"][0]["warning"]
+    assert data["completed_every_stage"] == 2
+    table = summary_table_across(data)
+    assert f"unreadable: {bad} is not an MCAP trace file" in table.splitlines()
+
+
+def test_the_data_is_json_ready(runs: list[Path]) -> None:
+    data = summarize_traces(runs)
+    assert json.loads(json.dumps(data)) == data
+
+
+def test_the_table(runs: list[Path]) -> None:
+    data = summarize_traces(runs)
+    lines = summary_table_across(data).splitlines()
+    assert lines[0] == "protocol dmts   traces 3   seeds 0, 1, 2   completed every stage 2/3"
+    assert lines[1].split() == ["stage", "reached", "trials", "range", "steps", "range", "last", "20", "range"]
+    assert [line.split()[0] for line in lines[2:6]] == STAGES
+    delayed = lines[5].split()
+    stage = data["stages"][3]
+    assert delayed[1:4] == ["3", str(stage["trials"]["median"]), f"{stage['trials']['min']}-{stage['trials']['max']}"]
+    assert lines[6].startswith(f"predictors created: median {data['predictors_created']['total']['median']} (range ")
+    assert lines[7].startswith("  median by consequent: ")
+    assert "\x1b" not in "\n".join(lines)
+    widths = {len(line) for line in lines[1:6]}
+    assert max(widths) - min(widths) <= 12  # aligned columns (the last is left-justified, so rows may end short)
+
+
+def write_trace(path: Path, seed: int, outcomes: list[str | None], *, extra_stage: bool = False) -> Path:
+    """A hand-made trace without an attached protocol: one stage of trials with these outcomes."""
+    records: list[Record] = []
+    stages = [("fr1", outcomes)] + ([("fr2", ["correct"])] if extra_stage else [])
+    t = 0
+    for index, (name, results) in enumerate(stages):
+        start = t
+        for number, outcome in enumerate(results, start=1):
+            records.append(
+                StepRecord(
+                    t=t, stage=name, trial=number, phase="on", percepts=[], available=[], action=None, devices={}
+                )
+            )
+            records.append(TrialRecord(t=t, stage=name, trial=number, index=number, start=t, outcome=outcome))
+            t += 1
+        records.append(
+            StageRecord(
+                t=t - 1,
+                stage=name,
+                index=index,
+                start=start,
+                reason="trials",
+                trials=len(results),
+                steps=t - start,
+                reinforcers=0,
+                correct=results.count("correct"),
+                incorrect=results.count("incorrect"),
+                omissions=results.count("omission"),
+            )
+        )
+    records.append(RunRecord(t=t - 1, reason="completed", steps=t, stages_completed=len(stages)))
+    with TraceWriter(path, metadata={"run": {"protocol": "fr", "seed": str(seed), "subject": "script"}}) as writer:
+        writer.write_all(records)
+    return path
+
+
+def test_medians_of_even_counts_and_accuracy_none_skipped(tmp_path: Path) -> None:
+    a = write_trace(tmp_path / "a.mcap", 1, ["correct", "incorrect"])
+    b = write_trace(tmp_path / "b.mcap", 2, ["omission"] * 3, extra_stage=True)
+    data = summarize_traces([a, b])
+    assert [stage["name"] for stage in data["stages"]] == ["fr1", "fr2"]  # no protocol attached: order seen
+    fr1, fr2 = data["stages"]
+    assert fr1["trials"] == {"median": 2.5, "min": 2, "max": 3}
+    assert fr1["accuracy_last_20"] == {"median": 0.5, "min": 0.5, "max": 0.5, "values": [0.5, None]}
+    assert fr2["reached"] == 1
+    assert fr2["trials"] == {"median": 1, "min": 1, "max": 1}
+    assert fr2["accuracy_last_20"]["values"] == [None, 1.0]
+    assert data["completed_every_stage"] == 1  # only b has a StageRecord for fr2
+    assert data["predictors_created"] == {"total": {"median": 0, "min": 0, "max": 0}, "by_consequent": {}}
+    assert "  2.5  2-3" in summary_table_across(data)
+
+
+def test_last_20_looks_at_the_last_twenty_trials(tmp_path: Path) -> None:
+    path = write_trace(tmp_path / "a.mcap", 1, ["incorrect"] * 10 + ["correct"] * 20)
+    assert summarize_traces([path])["stages"][0]["accuracy_last_20"]["values"] == [1.0]
+
+
+def test_nothing_to_summarize() -> None:
+    data = summarize_traces([])
+    assert data["traces"] == 0 and data["stages"] == [] and data["protocol"] is None
+    assert summary_table_across(data).splitlines() == [
+        "protocol ?   traces 0   seeds -   completed every stage 0/0",
+        "(no stages)",
+    ]
+
+
+def test_expand_runs_sorts_a_directorys_traces(tmp_path: Path) -> None:
+    for name in ["b.mcap", "a.mcap", "notes.txt"]:
+        (tmp_path / name).write_text("")
+    assert expand_runs([tmp_path, tmp_path / "x.mcap"]) == [
+        tmp_path / "a.mcap",
+        tmp_path / "b.mcap",
+        tmp_path / "x.mcap",
+    ]
