@@ -20,22 +20,11 @@ from skinnerlab.batch import parse_seeds, run_batch
 from skinnerlab.language import parse_predictor
 from skinnerlab.language.predictor import Predictor
 from skinnerlab.language.term import TemporalTag, Term
+from skinnerlab.paper import FIGURE_4
 from skinnerlab.plots import cumulative_record, learning_curve, live_predictors, merit_demerit
 from skinnerlab.trace import predictors_alive, read_trace
 from skinnerlab.trace.across import summarize_traces
 
-FIGURE_4 = [
-    "RECEIVE(water) ← HEAR(pump) & GOTO(dispenser)",
-    "HEAR(pump) ← PRESS(switch1):past & PRESS(switch1)",
-    "HEAR(pump) ← PRESS(switch2):past & PRESS(switch2)",
-    "SEE(light) ← NOT(reinforced):past & PRESS(switch1)",
-    "SEE(light) ← NOT(reinforced):past & PRESS(switch2)",
-    "SEE(switch1) ← SEE(light) & POKE(poke-port)",
-    "SEE(switch2) ← SEE(light) & POKE(poke-port)",
-    "CAN(PRESS(switch1)) ← SEE(switch1) & GOTO(sw1-loc)",
-    "CAN(PRESS(switch2)) ← SEE(switch2) & GOTO(sw2-loc)",
-    "CAN(POKE(poke-port)) ← AT(port-loc):fut",
-]
 PAPER_STAGES = {"magazine": 10, "switch-press": 20, "light-poke": 20, "delayed-match": 120}
 
 

@@ -13,11 +13,13 @@ from collections.abc import Callable
 from typing import Annotated, ParamSpec, TypeVar
 
 import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from skinnerlab import __version__
 from skinnerlab.errors import SkinnerlabError
 
-__all__ = ["app", "fail", "reports_errors"]
+__all__ = ["app", "fail", "progress_bar", "reports_errors"]
 
 P = ParamSpec("P")
 R = TypeVar("R")
@@ -48,6 +50,20 @@ def reports_errors(command: Callable[P, R]) -> Callable[P, R]:
             raise fail(f"error: {error}", error.exit_code) from None
 
     return wrapper
+
+
+def progress_bar() -> Progress:
+    """A progress bar on stderr that vanishes when done and stays silent when stderr is not a terminal."""
+    console = Console(stderr=True)
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+        disable=not console.is_terminal,
+    )
 
 
 def _show_version(value: bool) -> None:

@@ -10,11 +10,10 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from skinnerlab.batch import BatchResult, Status, parse_seeds, run_batch
-from skinnerlab.cli.app import app, reports_errors
+from skinnerlab.cli.app import app, progress_bar, reports_errors
 from skinnerlab.subjects import SUBJECT_KINDS
 from skinnerlab.trace import read_trace
 from skinnerlab.trace.tables import LAST_TRIALS, accuracy
@@ -98,16 +97,7 @@ def batch(
 ) -> None:
     """Run PROTOCOL once per seed in parallel, one trace per seed; run it again to resume an interrupted batch."""
     chosen = parse_seeds(seeds)
-    console = Console(stderr=True)
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=console,
-        transient=True,
-        disable=not console.is_terminal,
-    ) as bar:
+    with progress_bar() as bar:
         task = bar.add_task("seeds", total=len(chosen))
         counts: dict[Status, int] = {"done": 0, "skipped": 0, "failed": 0}
 

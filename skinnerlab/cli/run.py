@@ -8,10 +8,9 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from skinnerlab.cli.app import app, reports_errors
+from skinnerlab.cli.app import app, progress_bar, reports_errors
 from skinnerlab.protocol import load_protocol
 from skinnerlab.records import Record, StageRecord, TrialRecord
 from skinnerlab.run import RunResult, run_protocol
@@ -72,16 +71,7 @@ def run(
     """Run PROTOCOL with its subject, write an MCAP trace, and print each stage's figures."""
     loaded = load_protocol(protocol)
     planned = sum(stage.trials or 0 for stage in loaded.protocol.stages)
-    console = Console(stderr=True)
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=console,
-        transient=True,
-        disable=not console.is_terminal,
-    ) as bar:
+    with progress_bar() as bar:
         task = bar.add_task(f"{loaded.protocol.stages[0].name}", total=planned or None)
 
         def advance(record: Record) -> None:

@@ -16,31 +16,12 @@ import pytest
 
 from skinnerlab.engine import subject_context
 from skinnerlab.language import parse_predicate, parse_predictor
+from skinnerlab.paper import FIGURE_4_LEVELS as LEVELS
+from skinnerlab.paper import FIGURE_6
 from skinnerlab.parameters import PredictorsParameters
 from skinnerlab.protocol import load_protocol
 from skinnerlab.subjects import Observation
 from skinnerlab.subjects.skinnerbot import NOT_REINFORCED, Skinnerbot, levels_from_text
-
-FIGURE_6 = [
-    "293: SEE(switch1) ← AT(port-loc):past & NOT(reinforced):prev & GOTO(sw1-loc):prev",
-    "148: SEE(light) ← NOT(reinforced):past & SEE(switch2):prev & GOTO(sw2-loc):prev",
-    "107: SEE(light) ← NOT(reinforced):past & PRESS(switch2)",
-    "230: SEE(switch1) ← AT(sw1-loc):past & SEE(light):prev & GOTO(port-loc):prev",
-    "299: SEE(switch2) ← SEE(light):prev & POKE(poke-port)",
-    "44: CAN(PRESS(switch2)) ← SEE(switch2) & GOTO(sw2-loc)",
-    "211: HEAR(pump) ← PRESS(switch2):past & SEE(switch1) & PRESS(switch2)",
-    "25: RECEIVE(water) ← HEAR(pump) & AT(dispenser):fut",  # printed: HEAR(PUMP) & AT(A2):fut
-]
-LEVELS = {
-    "RECEIVE(water)": 0,
-    "HEAR(pump)": 1,
-    "CAN(PRESS(switch1))": 2,
-    "CAN(PRESS(switch2))": 2,
-    "SEE(switch1)": 3,
-    "SEE(switch2)": 3,
-    "SEE(light)": 4,
-    "CAN(POKE(poke-port))": 5,
-}
 
 #: Figure 5: step, the box's percepts, devices, the predictor id (None: clueless), the action,
 #: the requesting predictor, and the subject's own predicates shown at the start of the line.
@@ -90,7 +71,7 @@ def _available(percepts: set[str], devices: dict[str, str]) -> tuple:
 @pytest.fixture
 def subject() -> Skinnerbot:
     protocol = load_protocol("protocols/dmts.yaml").protocol
-    parameters = PredictorsParameters(predictors=FIGURE_6, exploration=0.0)
+    parameters = PredictorsParameters(predictors=list(FIGURE_6), exploration=0.0)
     bot = Skinnerbot(
         subject_context(protocol.box),
         random.Random(170),
@@ -142,4 +123,4 @@ def test_not_reinforced_marks_the_wait_for_a_trial(subject: Skinnerbot) -> None:
 
 
 def test_predictor_text_is_the_paper_notation() -> None:
-    assert [str(parse_predictor(text)) for text in FIGURE_6] == FIGURE_6
+    assert [str(parse_predictor(text)) for text in FIGURE_6] == list(FIGURE_6)

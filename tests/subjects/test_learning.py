@@ -11,22 +11,10 @@ from __future__ import annotations
 import pytest
 
 from skinnerlab.engine import ListSink, simulate
+from skinnerlab.paper import FIGURE_4
 from skinnerlab.parameters import PredictorsParameters
 from skinnerlab.protocol import load_protocol
 from skinnerlab.records import PredictorRecord, RunRecord, StageRecord, StepRecord, TrialRecord
-
-FIGURE_4 = [
-    "RECEIVE(water) ← HEAR(pump) & GOTO(dispenser)",
-    "HEAR(pump) ← PRESS(switch1):past & PRESS(switch1)",
-    "HEAR(pump) ← PRESS(switch2):past & PRESS(switch2)",
-    "SEE(light) ← NOT(reinforced):past & PRESS(switch1)",
-    "SEE(light) ← NOT(reinforced):past & PRESS(switch2)",
-    "SEE(switch1) ← SEE(light) & POKE(poke-port)",
-    "SEE(switch2) ← SEE(light) & POKE(poke-port)",
-    "CAN(PRESS(switch1)) ← SEE(switch1) & GOTO(sw1-loc)",
-    "CAN(PRESS(switch2)) ← SEE(switch2) & GOTO(sw2-loc)",
-    "CAN(POKE(poke-port)) ← AT(port-loc):fut",
-]
 
 
 def run(path: str, seed: int, overrides: tuple[str, ...] = ()) -> ListSink:
@@ -112,7 +100,10 @@ def test_figure4_rules_perform_the_final_stage(seed: int) -> None:
     """Figure 4's ten predictors, as a fixed set, solve the final DMTS stage (≥ 95% correct)."""
     protocol = load_protocol("protocols/dmts.yaml").protocol
     stage = protocol.model_copy(
-        update={"stages": [protocol.stages[3]], "subject": PredictorsParameters(predictors=FIGURE_4, exploration=0.1)}
+        update={
+            "stages": [protocol.stages[3]],
+            "subject": PredictorsParameters(predictors=list(FIGURE_4), exploration=0.1),
+        }
     )
     sink = ListSink()
     simulate(stage, sink, seed=seed)
