@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Annotated, ParamSpec, TypeVar
 
 import typer
@@ -19,7 +20,20 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from skinnerlab import __version__
 from skinnerlab.errors import SkinnerlabError
 
-__all__ = ["app", "fail", "progress_bar", "reports_errors"]
+__all__ = ["OverridesOption", "ProtocolArgument", "SubjectOption", "app", "fail", "progress_bar", "reports_errors"]
+
+#: Options that several commands share, declared once.
+ProtocolArgument = Annotated[
+    Path, typer.Argument(help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)
+]
+SubjectOption = Annotated[
+    str | None,
+    typer.Option(help="Run another subject: skinnerbot, random, script or predictors (default: the protocol's)."),
+]
+OverridesOption = Annotated[
+    list[str] | None,
+    typer.Option("--set", metavar="KEY=VALUE", help="Override a value, e.g. subject.exploration=0.2."),
+]
 
 P = ParamSpec("P")
 R = TypeVar("R")

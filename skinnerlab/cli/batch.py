@@ -13,8 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from skinnerlab.batch import BatchResult, Status, parse_seeds, run_batch
-from skinnerlab.cli.app import app, progress_bar, reports_errors
-from skinnerlab.subjects import SUBJECT_KINDS
+from skinnerlab.cli.app import OverridesOption, ProtocolArgument, SubjectOption, app, progress_bar, reports_errors
 from skinnerlab.trace import read_trace
 from skinnerlab.trace.tables import LAST_TRIALS, accuracy
 
@@ -73,21 +72,15 @@ def seed_table(result: BatchResult) -> Table:
 @app.command()
 @reports_errors
 def batch(
-    protocol: Annotated[Path, typer.Argument(help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)],
+    protocol: ProtocolArgument,
     seeds: Annotated[
         str, typer.Option(help="The seeds: 1..20, 3, 1,4,7 or 1..5,9 (ranges include both ends).", show_default=False)
     ],
     jobs: Annotated[
         int | None, typer.Option("--jobs", "-j", min=1, help="Seeds run at once (default: every core).")
     ] = None,
-    subject: Annotated[
-        str | None,
-        typer.Option(help=f"Run another subject: {', '.join(SUBJECT_KINDS)} (default: the protocol's)."),
-    ] = None,
-    overrides: Annotated[
-        list[str] | None,
-        typer.Option("--set", metavar="KEY=VALUE", help="Override a value, e.g. subject.exploration=0.2."),
-    ] = None,
+    subject: SubjectOption = None,
+    overrides: OverridesOption = None,
     out: Annotated[
         Path | None,
         typer.Option("--out", "-o", help="The directory of the traces (default: runs/<protocol>[-<subject>]/)."),

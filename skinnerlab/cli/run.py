@@ -10,11 +10,10 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from skinnerlab.cli.app import app, progress_bar, reports_errors
+from skinnerlab.cli.app import OverridesOption, ProtocolArgument, SubjectOption, app, progress_bar, reports_errors
 from skinnerlab.protocol import load_protocol
 from skinnerlab.records import Record, StageRecord, TrialRecord
 from skinnerlab.run import RunResult, run_protocol
-from skinnerlab.subjects import SUBJECT_KINDS
 
 
 def _fraction(value: float | None) -> str:
@@ -50,21 +49,15 @@ def stage_table(result: RunResult) -> Table:
 @app.command()
 @reports_errors
 def run(
-    protocol: Annotated[Path, typer.Argument(help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)],
+    protocol: ProtocolArgument,
     seed: Annotated[
         int | None, typer.Option(min=0, help="The seed of every random choice (default: the protocol's).")
     ] = None,
-    subject: Annotated[
-        str | None,
-        typer.Option(help=f"Run another subject: {', '.join(SUBJECT_KINDS)} (default: the protocol's)."),
-    ] = None,
+    subject: SubjectOption = None,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="The trace file (default: runs/<protocol>-seed<seed>.mcap).")
     ] = None,
-    overrides: Annotated[
-        list[str] | None,
-        typer.Option("--set", metavar="KEY=VALUE", help="Override a value, e.g. subject.exploration=0.2."),
-    ] = None,
+    overrides: OverridesOption = None,
     max_steps: Annotated[int | None, typer.Option(min=1, help="End the run after this many steps.")] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing trace file.")] = False,
 ) -> None:
