@@ -795,6 +795,8 @@ def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseMod
         message = f"expected a mapping of keys, found {_describe(error.input)}"
     elif kind == "list_type":
         message = f"expected a list, found {_describe(error.input)}"
+    elif kind == "string_pattern_mismatch":
+        message = f"expected a name (letters, digits, '_' and inner '-', e.g. sw1-loc), found {_describe(error.input)}"
     elif kind == "value_error":
         message = error.msg.removeprefix("Value error, ")
     elif kind == "assertion_error":

@@ -186,6 +186,7 @@ CASES = [
         "the criterion's window of 20 trials is longer than the stage's cap of 10 trials",
     ),
     Case("stage-never-ends", replaced(TRIALS, ""), "18:11", "stage 'train' never ends"),
+    Case("name-with-a-space", replaced("name: base", 'name: "bad name!"'), "1:7", "expected a name (letters"),
     Case("stage-listed-twice", BASE + "  - name: train\n    steps: 10\n", "34:11", "stage name 'train' is used twice"),
     Case(
         "regress-from-the-first-stage",
