@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import platform
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -206,8 +206,3 @@ class _Both:
     def write(self, record: Record) -> None:
         self.first.write(record)
         self.second.write(record)
-
-
-def subject_kinds() -> Sequence[str]:
-    """The subject kinds ``--subject`` accepts."""
-    return SUBJECT_KINDS

@@ -148,7 +148,3 @@ class BoxSimulator:
         destination = self._moves.get(action) if action is not None else None
         if destination is not None:
             self.location = destination
-
-    def changed_devices(self) -> dict[str, str]:
-        """The devices not in their initial state (the lines under Figure 5's steps)."""
-        return {name: state for name, state in self.devices.items() if state != self.initial_devices[name]}

@@ -49,7 +49,6 @@ __all__ = [
     "Uniform",
     "VariableDuration",
     "is_variable",
-    "pattern_variables",
     "substitute",
 ]
 
@@ -282,17 +281,6 @@ Generator: TypeAlias = Alternate | RandomChoice | Balanced | OtherThan | Duratio
 
 
 # --- patterns --------------------------------------------------------------------------------
-
-
-def pattern_variables(pattern: Predicate) -> list[str]:
-    """The trial variables a pattern mentions, outermost first: ``["sample"]`` for ``PRESS($sample)``."""
-    found: list[str] = []
-    argument: str | Predicate = pattern.argument
-    while isinstance(argument, Predicate):
-        argument = argument.argument
-    if isinstance(argument, str) and is_variable(argument):
-        found.append(argument[1:])
-    return found
 
 
 def substitute(pattern: Predicate, bindings: Mapping[str, str]) -> Predicate:

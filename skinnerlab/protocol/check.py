@@ -339,9 +339,7 @@ def _pattern_problems(pattern: Predicate, scope: _Scope, *, allow_actions: bool)
     box = scope.box
     percepts = box.percept_predicates()
     actions = box.action_predicates()
-    argument = pattern.argument
-    while isinstance(argument, Predicate):
-        argument = argument.argument
+    argument = pattern.innermost
     if argument == "*":
         yield f"the wildcard * belongs only in the box's action list ({GOTO}(*)), not in '{pattern}'"
         return
@@ -497,9 +495,7 @@ def _check_subject(protocol: Protocol) -> Iterator[Finding]:
 
 
 def _is_pattern(pattern: Predicate) -> bool:
-    argument = pattern.argument
-    while isinstance(argument, Predicate):
-        argument = argument.argument
+    argument = pattern.innermost
     return argument == "*" or is_variable(argument)
 
 

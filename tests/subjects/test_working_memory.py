@@ -77,11 +77,11 @@ def test_an_item_is_retrievable_for_its_persistence_after_it_was_true(kind: str,
     for age in range(steps + 1):
         assert memory.age_of(item) == age
         assert memory.retrievable(item, age)
-        assert item in memory.remembered()
+        assert item in memory.remembered_now()
         memory.perceive(())
     assert memory.age_of(item) is None
     assert not memory.retrievable(item, steps + 1)
-    assert item not in memory.remembered()
+    assert item not in memory.remembered_now()
 
 
 def test_at_seen_at_ages_0_to_2_but_not_3() -> None:

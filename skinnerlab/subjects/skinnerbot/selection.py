@@ -123,10 +123,8 @@ class Planner:
         A predictor that already holds without any action asks for nothing.
         """
         now = memory.at(0)
-        if not self.needed_now(conjunction) <= now:
-            return None, None, 0
-        recalled = self._recalled[conjunction]
-        if recalled and not recalled <= memory.remembered_now():
+        needed, recalled = self.prerequisites(conjunction)
+        if not needed <= now or (recalled and not recalled <= memory.remembered_now()):
             return None, None, 0
         terms = self._terms(conjunction)
         blocked: Predicate | None = None

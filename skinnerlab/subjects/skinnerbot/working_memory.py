@@ -19,7 +19,6 @@ from skinnerlab.language.term import TemporalTag, Term
 
 __all__ = ["WorkingMemory"]
 
-_NOBODY = Predicate("NOBODY", "nothing")  # never in memory: a key for building the age index
 
 _NOW, _PREV, _PAST, _FUT = TemporalTag.NOW, TemporalTag.PREV, TemporalTag.PAST, TemporalTag.FUT
 
@@ -83,8 +82,8 @@ class WorkingMemory:
         """What was true ``age`` steps ago (empty beyond memory)."""
         return self.history[age] if age < len(self.history) else frozenset()
 
-    def ages(self, predicate: Predicate) -> tuple[int, ...]:
-        """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
+    def _index(self) -> dict[Predicate, tuple[int, ...]]:
+        """Each remembered predicate's ages, youngest first; built once per change of the memory."""
         ages = self._ages
         if ages is None:
             found: dict[Predicate, list[int]] = {}
@@ -94,13 +93,15 @@ class WorkingMemory:
                     if age <= keep(item):
                         found.setdefault(item, []).append(age)
             ages = self._ages = {item: tuple(values) for item, values in found.items()}
-        return ages.get(predicate, ())
+        return ages
+
+    def ages(self, predicate: Predicate) -> tuple[int, ...]:
+        """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
+        return self._index().get(predicate, ())
 
     def remembered_now(self) -> KeysView[Predicate]:
-        """Every predicate with a retrievable age (cheap: read from the same per-step index)."""
-        self.ages(_NOBODY)
-        assert self._ages is not None
-        return self._ages.keys()
+        """Every predicate with a retrievable age."""
+        return self._index().keys()
 
     def age_of(self, predicate: Predicate, *, since: int = 0) -> int | None:
         """The age of the latest step, at ``since`` steps ago or earlier, at which ``predicate`` was
@@ -113,15 +114,6 @@ class WorkingMemory:
     def retrievable(self, predicate: Predicate, age: int) -> bool:
         """Whether ``predicate`` was true exactly ``age`` steps ago and is still remembered."""
         return age in self.ages(predicate)
-
-    def remembered(self) -> set[Predicate]:
-        """Every predicate still retrievable now."""
-        found: set[Predicate] = set()
-        for age, predicates in enumerate(self.history):
-            for predicate in predicates:
-                if predicate not in found and age <= self.keep(predicate):
-                    found.add(predicate)
-        return found
 
     def retrospective_terms(self, location: str = "AT") -> set[Term]:
         """The terms that held at the previous step ``t = T−1``, seen from now (Amb-2).
