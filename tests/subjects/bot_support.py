@@ -50,12 +50,9 @@ def make_bot(seed: int = 0, *, quiet: bool = False, **parameters: object) -> Ski
     return Skinnerbot(CONTEXT, random.Random(seed), SkinnerbotParameters(**parameters))  # type: ignore[arg-type]
 
 
-def force_action(bot: Skinnerbot, decided: Predicate | None, action: Predicate) -> None:
+def force_action(bot: Skinnerbot, action: Predicate) -> None:
     """Make ``action`` the action of the present step in working memory, whatever was decided."""
-    memory = bot.memory
-    if decided is not None:
-        memory.history[0] = memory.history[0] - {decided}
-    memory.act(action)  # records it, and drops whatever working memory derived from the old step
+    bot.memory.replace_action(action)
 
 
 def text_of(predictor: LivePredictor) -> str:
@@ -89,7 +86,7 @@ class Driver:
         decision = self.bot.act(observation)
         if action is not None:
             forced = parse_predicate(action) if isinstance(action, str) else action
-            force_action(self.bot, decision.action, forced)
+            force_action(self.bot, forced)
         self.records.extend(self.bot.events())
         self.t += 1
         return decision

@@ -37,6 +37,7 @@ class ConjunctionRegistry:
         self._index: dict[Term, list[Conjunction]] = {}
         self._size: dict[Term, int] = {}
         self._by_terms: dict[frozenset[Term], Conjunction] = {}
+        self._joined: dict[Conjunction, dict[Term, Conjunction]] = {}  # conjunction → term → joined
 
     def single(self, term: Term) -> Conjunction:
         """The one-term conjunction of ``term`` (made once; every term seen is kept)."""
@@ -52,10 +53,16 @@ class ConjunctionRegistry:
 
     def joined(self, conjunction: Conjunction, term: Term) -> Conjunction:
         """``conjunction & term``, the same object each time (terms in the paper's order)."""
-        key = conjunction.term_set | {term}
-        found = self._by_terms.get(key)
+        extensions = self._joined.get(conjunction)
+        if extensions is None:
+            extensions = self._joined[conjunction] = {}
+        found = extensions.get(term)
         if found is None:
-            found = self._by_terms[key] = Conjunction(sorted(key, key=term_order))
+            key = conjunction.term_set | {term}
+            found = self._by_terms.get(key)
+            if found is None:
+                found = self._by_terms[key] = Conjunction(sorted(key, key=term_order))
+            extensions[term] = found
         return found
 
     def add(self, conjunction: Conjunction) -> bool:
@@ -82,20 +89,18 @@ class ConjunctionRegistry:
         """
         counts = self.satisfied_count
         counts[NULL] += 1
-        known, single = self._single, self.single
-        index = self._index
-        singles: list[Conjunction] = []
+        known, single, index = self._single, self.single, self._index
+        singles = [known.get(term) or single(term) for term in terms]
         larger: list[Conjunction] = []
+        holds = terms.issuperset  # the subset tests run in C, a bucket at a time
         for term in terms:
-            conjunction = known.get(term) or single(term)
-            counts[conjunction] += 1
-            singles.append(conjunction)
             bucket = index.get(term)
             if bucket:
-                for candidate in bucket:
-                    if candidate <= terms:
-                        counts[candidate] += 1
-                        larger.append(candidate)
+                larger += filter(holds, bucket)
+        for conjunction in singles:
+            counts[conjunction] += 1
+        for conjunction in larger:
+            counts[conjunction] += 1
         return singles, larger
 
     def __len__(self) -> int:

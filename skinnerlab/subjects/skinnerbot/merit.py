@@ -14,7 +14,8 @@ def merit(r: int, n: int) -> float:
     """The lower bound on the reward rate after ``r`` rewards in ``n`` samples (0 when n = 0)."""
     if n <= 0:
         return 0.0
-    return (r / n) * max(0.2, 1.0 - 1.175 / n)
+    confidence = 1.0 - 1.175 / n
+    return (r / n) * (confidence if confidence > 0.2 else 0.2)
 
 
 def demerit(r: int, n: int) -> float:

@@ -63,6 +63,11 @@ class ReinforcerState:
             return not (conjunction.term_set & self.excluded)
         return conjunction in self.larger
 
+    def in_table(self, satisfied: list[Conjunction]) -> list[Conjunction]:
+        """The conjunctions of ``satisfied`` that belong to this reinforcer's table, in order."""
+        excluded, own = self.excluded, self.larger
+        return [c for c in satisfied if (c in own if len(c) > 1 else excluded.isdisjoint(c))]
+
     def add_larger(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> bool:
         """Start counting a larger conjunction for this reinforcer, from zero (Amb-7)."""
         if len(conjunction) < 2 or conjunction in self.larger:

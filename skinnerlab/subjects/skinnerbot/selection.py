@@ -13,7 +13,7 @@ marked ``[req by N]``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -122,14 +122,20 @@ class Planner:
 
         A predictor that already holds without any action asks for nothing.
         """
-        now = memory.at(0)
         needed, recalled = self.prerequisites(conjunction)
-        if not needed <= now or (recalled and not recalled <= memory.remembered_now()):
+        if not needed <= memory.at(0) or (recalled and not recalled <= memory.remembered_now()):
             return None, None, 0
+        return self.plan_checked(conjunction, memory, here, available)
+
+    def plan_checked(
+        self, conjunction: Conjunction, memory: WorkingMemory, here: str, available: frozenset[Predicate]
+    ) -> tuple[Predicate | None, Predicate | None, int]:
+        """:meth:`plan` for a predictor whose :meth:`prerequisites` the caller has checked already."""
+        now, index = memory.at(0), memory.index()
         terms = self._terms(conjunction)
         blocked: Predicate | None = None
         for d in range(self.lookahead + 1):
-            action = self._solve(terms, d, memory, now, here)
+            action = self._solve(terms, d, index, now, here)
             if action is None:
                 continue
             if action is _FREE:
@@ -154,13 +160,13 @@ class Planner:
         self,
         terms: Sequence[tuple[Predicate, TemporalTag, int]],
         d: int,
-        memory: WorkingMemory,
+        index: Mapping[Predicate, tuple[int, ...]],
         now: frozenset[Predicate],
         here: str,
     ) -> Predicate | None:
         """The action now that makes every term hold at ``T+d``: ``_STAY`` if it must not move,
-        ``_FREE`` if no action is needed, None if none will do."""
-        ages = memory.ages
+        ``_FREE`` if no action is needed, None if none will do. ``index`` is working memory's
+        ages of each remembered predicate, youngest first."""
         act_now: Predicate | None = None
         act_next: Predicate | None = None
         place_next: str | None = None
@@ -169,7 +175,8 @@ class Planner:
             if tag is TemporalTag.PAST:
                 # true at some step before T+d: remembered, or made true now (action) or at T+1 (place)
                 since = 1 if kind == _ACTION else max(0, 1 - d)
-                if any(age >= since for age in ages(predicate)):
+                ages = index.get(predicate)
+                if ages and ages[-1] >= since:  # its oldest remembered age is late enough
                     continue
                 if kind == _ACTION and d >= 1:
                     if act_now is not None and act_now is not predicate:
@@ -184,7 +191,7 @@ class Planner:
                 continue
             j = d + _OFFSET[tag]
             if j < 0:
-                if -j not in ages(predicate):
+                if -j not in index.get(predicate, ()):
                     return None
             elif j == 0:
                 if kind == _ACTION:

@@ -216,11 +216,11 @@ class Skinnerbot(Subject):
     def _not_reinforced(self) -> bool:
         """No reinforcer (CAN goals aside; or, by choice, no primary one) is in working memory (Amb-4)."""
         only_primary = getattr(self.parameters, "reinforced_by", "acquired") == "primary"
-        memory = self.memory
+        remembered = self.memory.index()
         for state in self.reinforcers.values():
             if state.kind == "can" or (only_primary and state.kind != "primary"):
                 continue
-            if memory.age_of(state.predicate, since=0) is not None:
+            if state.predicate in remembered:
                 return False
         return True
 
@@ -248,19 +248,15 @@ class Skinnerbot(Subject):
             state.received_count += 1
             rewarded, excluded, own = state.rewarded, state.excluded, state.larger
             rewarded[NULL] += 1
-            for conjunction in singles:
-                if conjunction.terms[0] not in excluded:
-                    rewarded[conjunction] += 1
-            for conjunction in larger:
-                if conjunction in own:
-                    rewarded[conjunction] += 1
+            for conjunction in filter(excluded.isdisjoint, singles):
+                rewarded[conjunction] += 1
+            for conjunction in filter(own.__contains__, larger):
+                rewarded[conjunction] += 1
         successes: dict[Predicate, list[LivePredictor]] = {}
         by_conjunction = self.by_conjunction
-        for conjunction in satisfied:
-            sharing = by_conjunction.get(conjunction)
-            if sharing:
-                for predictor in tuple(sharing):
-                    self._apply(predictor, predictor.reinforcer.predicate in got, t, successes)
+        for conjunction in [*filter(by_conjunction.__contains__, satisfied)]:
+            for predictor in tuple(by_conjunction.get(conjunction, ())):
+                self._apply(predictor, predictor.reinforcer.predicate in got, t, successes)
         if not self.learning:
             return
         for state in received:
@@ -360,11 +356,12 @@ class Skinnerbot(Subject):
                     break
         unexpected = not successful
         triggered = unexpected or state.false_alarm_since_reward
-        if triggered:
-            # The set of predictors is incomplete or wrong: look for better ones (§2.6).
-            self._create(state, satisfied, t, "unexpected reward" if unexpected else "after a false alarm")
         if triggered or parameters.grow_on == "every-reward":
-            self._grow(state, satisfied)
+            table = state.in_table(satisfied)
+            if triggered:
+                # The set of predictors is incomplete or wrong: look for better ones (§2.6).
+                self._create(state, table, t, "unexpected reward" if unexpected else "after a false alarm")
+            self._grow(state, table)
         state.false_alarm_since_reward = False
         for predictor in successful:
             if predictor.alive and predictor.merit >= parameters.acquisition_merit:
@@ -380,18 +377,20 @@ class Skinnerbot(Subject):
             or (term.predicate.name == PLACE and term.tag is TemporalTag.FUT)
         )
 
-    def _create(self, state: ReinforcerState, satisfied: list[Conjunction], t: int, reason: str) -> None:
-        """New predictors from the best-scoring conjunctions that predicted this reward (§2.6)."""
+    def _create(self, state: ReinforcerState, table: list[Conjunction], t: int, reason: str) -> None:
+        """New predictors from the best-scoring conjunctions that predicted this reward (§2.6);
+        ``table`` is the satisfied conjunctions of the reinforcer's table."""
         taken = {p.conjunction for p in state.predictors}
         cooldown = self.parameters.deletion.cooldown  # type: ignore[union-attr]
         if cooldown:
             taken.update(c for c, when in state.deleted.items() if t - when < cooldown)
-        registry = self.registry
-        scored = [
-            (state.merit_of(registry, c), c)
-            for c in satisfied
-            if c is not NULL and c not in taken and state.holds_in_table(c)
-        ]
+        counts, baseline, rewarded = self.registry.satisfied_count, state.baseline, state.rewarded
+        scored = []
+        for c in table:
+            if c is NULL or c in taken:
+                continue
+            r = rewarded.get(c, 0)  # merit is 0 for a conjunction never rewarded
+            scored.append((merit(r, counts[c] - baseline.get(c, 0)) if r else 0.0, c))
         if not scored:
             return
         top = max(score for score, _ in scored)
@@ -402,18 +401,20 @@ class Skinnerbot(Subject):
         for conjunction in self.rng.sample(tied, min(picks, len(tied))):
             self._new_predictor(state, conjunction, t, reason=reason)
 
-    def _grow(self, state: ReinforcerState, satisfied: list[Conjunction]) -> None:
+    def _grow(self, state: ReinforcerState, table: list[Conjunction]) -> None:
         """Combine the best conjunctions that held with the best single terms that held (§2.3, Amb-7).
 
         "Best" is a reward rate or a reward count at least ``best_sd`` standard deviations above
         the mean over the reinforcer's table (population SD; conjunctions never satisfied since
         the reinforcer's acquisition or reset have rate 0, Amb-6). It runs only when the reward
-        calls for new predictors, as creation does.
+        calls for new predictors, as creation does. ``table`` is the satisfied conjunctions of
+        the reinforcer's table.
         """
         registry = self.registry
         parameters: SkinnerbotParameters = self.parameters  # type: ignore[assignment]
         counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
-        singles_table = [c for c in registry.singles() if state.holds_in_table(c)]
+        excluded = state.excluded
+        singles_table = [c for c in registry.singles() if excluded.isdisjoint(c)]
         # The population statistics of rates and reward counts: over the single terms alone (the
         # best predicates) and over the whole table (the best conjunctions).
         sums = _sums(singles_table, counts, baseline, rewarded)
@@ -426,28 +427,25 @@ class Skinnerbot(Subject):
             r = rewarded.get(c, 0)
             return (r / n if n > 0 else 0.0) >= bars[0] or r >= bars[1]
 
-        held = [c for c in satisfied if state.holds_in_table(c) and is_best(c, (rate_bar, reward_bar))]
+        held = [c for c in table if is_best(c, (rate_bar, reward_bar))]
         if parameters.best_pools in ("separate", "predicates") and singles_table:
             single_bars = _bars(sums, len(singles_table), parameters.best_sd)
-            singles = [
-                c.terms[0] for c in satisfied if len(c) == 1 and state.holds_in_table(c) and is_best(c, single_bars)
-            ]
+            singles = [c.terms[0] for c in table if len(c) == 1 and is_best(c, single_bars)]
             if parameters.best_pools == "predicates":
                 # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
                 chosen = {term.predicate for term in singles}
-                singles = [
-                    c.terms[0]
-                    for c in satisfied
-                    if len(c) == 1 and c.terms[0].predicate in chosen and state.holds_in_table(c)
-                ]
+                singles = [c.terms[0] for c in table if len(c) == 1 and c.terms[0].predicate in chosen]
         else:
             singles = [c.terms[0] for c in held if len(c) == 1]
+        own, joined = state.larger, registry.joined
         for conjunction in held:
             if conjunction is NULL or len(conjunction) >= parameters.max_terms:
                 continue  # the null conjunction joined with a term is that term, already kept
             for term in singles:
                 if term not in conjunction:
-                    state.add_larger(registry, registry.joined(conjunction, term))
+                    larger = joined(conjunction, term)
+                    if larger not in own:
+                        state.add_larger(registry, larger)
 
     def _acquire_from(self, predictor: LivePredictor, t: int) -> None:
         """Stimuli in a good predictor's antecedent become conditioned reinforcers (§2.4, Amb-10),
@@ -486,7 +484,7 @@ class Skinnerbot(Subject):
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
         merit times its own, discounted, A22), then a direct action before a requested one, then
         the least look-ahead."""
-        memory, plan, prerequisites = self.memory, self.planner.plan, self.planner.prerequisites
+        memory, plan, prerequisites = self.memory, self.planner.plan_checked, self.planner.prerequisites
         now, remembered = memory.at(0), memory.remembered_now()
         self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
         goals: dict[int, list[ReinforcerState]] = {}
@@ -553,16 +551,18 @@ def _sums(
     rewarded: Mapping[Conjunction, int],
 ) -> list[float]:
     """Sums of reward rate, its square, reward count and its square over ``conjunctions``."""
-    sums = [0.0, 0.0, 0.0, 0.0]
+    rates = squares = 0.0
+    total = total_squares = 0
+    since, reward_count = baseline.get, rewarded.get
     for c in conjunctions:
-        n = counts[c] - baseline.get(c, 0)
-        r = rewarded.get(c, 0)
-        rate = r / n if n > 0 else 0.0
-        sums[0] += rate
-        sums[1] += rate * rate
-        sums[2] += r
-        sums[3] += r * r
-    return sums
+        r = reward_count(c, 0)
+        if r:  # a conjunction never rewarded adds nothing; one rewarded has been satisfied (n >= r > 0)
+            rate = r / (counts[c] - since(c, 0))
+            rates += rate
+            squares += rate * rate
+            total += r
+            total_squares += r * r
+    return [rates, squares, float(total), float(total_squares)]
 
 
 def _bars(sums: list[float], size: int, sds: float) -> tuple[float, float]:

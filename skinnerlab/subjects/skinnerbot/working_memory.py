@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Iterable, KeysView, Mapping
+from typing import NamedTuple
 
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
@@ -21,6 +22,17 @@ __all__ = ["WorkingMemory"]
 
 
 _NOW, _PREV, _PAST, _FUT = TemporalTag.NOW, TemporalTag.PREV, TemporalTag.PAST, TemporalTag.FUT
+
+
+class _Fact(NamedTuple):
+    """A predicate with its persistence and its four temporal terms."""
+
+    predicate: Predicate
+    keep: int
+    now: Term
+    prev: Term
+    past: Term
+    fut: Term
 
 
 class WorkingMemory:
@@ -33,48 +45,75 @@ class WorkingMemory:
         # history[0] is the present step; each entry is the set of predicates true at that step.
         self.history: deque[frozenset[Predicate]] = deque(maxlen=self.depth)
         self.actions: deque[Predicate | None] = deque(maxlen=self.depth)
-        self._keep: dict[Predicate, int] = {}
-        self._terms: dict[Predicate, tuple[Term, Term, Term, Term]] = {}
-        self._ages: dict[Predicate, tuple[int, ...]] | None = None  # rebuilt after each change
+        # each step's predicates again, as their facts, in the same order (the per-step loops read
+        # these instead of looking each predicate up)
+        self._steps: deque[tuple[_Fact, ...]] = deque(maxlen=self.depth)
+        self._facts: dict[Predicate, _Fact] = {}
+        self._ages: dict[Predicate, tuple[int, ...]] | None = None  # rebuilt once per step
 
-    def keep(self, predicate: Predicate) -> int:
-        """How many steps ``predicate`` stays retrievable after it was last true."""
-        steps = self._keep.get(predicate)
-        if steps is None:
-            steps = self._keep[predicate] = self.persistence.get(predicate.name, self.default_persistence)
-        return steps
-
-    def terms(self, predicate: Predicate) -> tuple[Term, Term, Term, Term]:
-        """The predicate's four temporal terms (now, prev, past, fut), made once."""
-        found = self._terms.get(predicate)
-        if found is None:
-            found = self._terms[predicate] = (
+    def _fact(self, predicate: Predicate) -> _Fact:
+        """What working memory needs of a predicate, made once: its persistence and its terms."""
+        fact = self._facts.get(predicate)
+        if fact is None:
+            fact = self._facts[predicate] = _Fact(
+                predicate,
+                self.persistence.get(predicate.name, self.default_persistence),
                 Term(predicate, _NOW),
                 Term(predicate, _PREV),
                 Term(predicate, _PAST),
                 Term(predicate, _FUT),
             )
-        return found
+        return fact
+
+    def keep(self, predicate: Predicate) -> int:
+        """How many steps ``predicate`` stays retrievable after it was last true."""
+        return self._fact(predicate).keep
+
+    def terms(self, predicate: Predicate) -> tuple[Term, Term, Term, Term]:
+        """The predicate's four temporal terms (now, prev, past, fut), made once."""
+        fact = self._fact(predicate)
+        return fact.now, fact.prev, fact.past, fact.fut
 
     # -- recording ------------------------------------------------------------------------------
 
     def perceive(self, predicates: Iterable[Predicate]) -> None:
         """Start a new step with what is true now (sensory and internal predicates)."""
-        self.history.appendleft(frozenset(predicates))
+        present = frozenset(predicates)
+        self.history.appendleft(present)
+        self._steps.appendleft(tuple(map(self._fact, present)))
         self.actions.appendleft(None)
         self._ages = None
 
     def note(self, predicate: Predicate) -> None:
         """Add a predicate to the present step (an internal one, once it is known)."""
-        self.history[0] = self.history[0] | {predicate}
-        self._ages = None
+        self._add_now(predicate)
 
     def act(self, action: Predicate | None) -> None:
         """Record the action taken at the present step."""
         self.actions[0] = action
         if action is not None:
-            self.history[0] = self.history[0] | {action}
+            self._add_now(action)
+
+    def replace_action(self, action: Predicate) -> None:
+        """Record ``action`` instead of the action already recorded at the present step."""
+        previous = self.actions[0]
+        if previous is not None:
+            self._set_present(self.history[0] - {previous})
             self._ages = None
+        self.act(action)
+
+    def _add_now(self, predicate: Predicate) -> None:
+        present = self.history[0]
+        if predicate in present:
+            return
+        self._set_present(present | {predicate})
+        ages = self._ages
+        if ages is not None:  # age 0 is within every persistence: extend the index, do not rebuild it
+            ages[predicate] = (0, *ages.get(predicate, ()))
+
+    def _set_present(self, present: frozenset[Predicate]) -> None:
+        self.history[0] = present
+        self._steps[0] = tuple(map(self._fact, present))  # in the new set's order
 
     # -- reading --------------------------------------------------------------------------------
 
@@ -82,26 +121,26 @@ class WorkingMemory:
         """What was true ``age`` steps ago (empty beyond memory)."""
         return self.history[age] if age < len(self.history) else frozenset()
 
-    def _index(self) -> dict[Predicate, tuple[int, ...]]:
-        """Each remembered predicate's ages, youngest first; built once per change of the memory."""
+    def index(self) -> dict[Predicate, tuple[int, ...]]:
+        """Each remembered predicate's ages, youngest first (read-only): built once per step, the
+        lookup table of action selection's per-predictor loop."""
         ages = self._ages
         if ages is None:
             found: dict[Predicate, list[int]] = {}
-            keep = self.keep
-            for age, predicates in enumerate(self.history):
-                for item in predicates:
-                    if age <= keep(item):
-                        found.setdefault(item, []).append(age)
+            for age, facts in enumerate(self._steps):
+                for fact in facts:
+                    if age <= fact.keep:
+                        found.setdefault(fact.predicate, []).append(age)
             ages = self._ages = {item: tuple(values) for item, values in found.items()}
         return ages
 
     def ages(self, predicate: Predicate) -> tuple[int, ...]:
         """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
-        return self._index().get(predicate, ())
+        return self.index().get(predicate, ())
 
     def remembered_now(self) -> KeysView[Predicate]:
         """Every predicate with a retrievable age."""
-        return self._index().keys()
+        return self.index().keys()
 
     def age_of(self, predicate: Predicate, *, since: int = 0) -> int | None:
         """The age of the latest step, at ``since`` steps ago or earlier, at which ``predicate`` was
@@ -122,24 +161,24 @@ class WorkingMemory:
         and still remembered, and ``AT(x):fut`` if AT(x) is true now (``:fut`` only for AT, whose
         future the subject controls).
         """
-        history = self.history
-        if len(history) < 2:
+        steps = self._steps
+        if len(steps) < 2:
             return set()
         found: set[Term] = set()
-        for predicate in history[1]:
-            if self.keep(predicate) >= 1:
-                found.add(self.terms(predicate)[0])
-        if len(history) > 2:
-            for predicate in history[2]:
-                if self.keep(predicate) >= 2:
-                    terms = self.terms(predicate)
-                    found.add(terms[1])
-                    found.add(terms[2])
-            for age in range(3, len(history)):
-                for predicate in history[age]:
-                    if age <= self.keep(predicate):
-                        found.add(self.terms(predicate)[2])
-        for predicate in history[0]:
-            if predicate.name == location:
-                found.add(self.terms(predicate)[3])
+        add = found.add
+        for fact in steps[1]:
+            if fact.keep >= 1:
+                add(fact.now)
+        if len(steps) > 2:
+            for fact in steps[2]:
+                if fact.keep >= 2:
+                    add(fact.prev)
+                    add(fact.past)
+            for age in range(3, len(steps)):
+                for fact in steps[age]:
+                    if age <= fact.keep:
+                        add(fact.past)
+        for fact in steps[0]:
+            if fact.predicate.name == location:
+                add(fact.fut)
         return found
