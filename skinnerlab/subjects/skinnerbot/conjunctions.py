@@ -53,16 +53,26 @@ class ConjunctionRegistry:
 
     def joined(self, conjunction: Conjunction, term: Term) -> Conjunction:
         """``conjunction & term``, the same object each time (terms in the paper's order)."""
-        extensions = self._joined.get(conjunction)
-        if extensions is None:
-            extensions = self._joined[conjunction] = {}
-        found = extensions.get(term)
+        key = conjunction.term_set | {term}
+        found = self._by_terms.get(key)
         if found is None:
-            key = conjunction.term_set | {term}
-            found = self._by_terms.get(key)
-            if found is None:
-                found = self._by_terms[key] = Conjunction(sorted(key, key=term_order))
-            extensions[term] = found
+            found = self._by_terms[key] = Conjunction(sorted(key, key=term_order))
+        return found
+
+    def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:
+        """``conjunction & term`` for each of ``terms`` not in it already, in order (the growth
+        step of §2.3, remembered per conjunction since the same pairs come up at every reward)."""
+        known = self._joined.get(conjunction)
+        if known is None:
+            known = self._joined[conjunction] = {}
+        found = []
+        for term in terms:
+            joined = known.get(term)
+            if joined is None:
+                if term in conjunction:
+                    continue
+                joined = known[term] = self.joined(conjunction, term)
+            found.append(joined)
         return found
 
     def add(self, conjunction: Conjunction) -> bool:

@@ -22,7 +22,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag
 from skinnerlab.subjects.skinnerbot.working_memory import WorkingMemory
 
-__all__ = ["Candidate", "Planner", "Rule"]
+__all__ = ["Candidate", "Moment", "Planner", "Rule"]
 
 _ACTION, _PLACE, _SENSE = 0, 1, 2
 _OFFSET = {TemporalTag.NOW: 0, TemporalTag.PREV: -1, TemporalTag.FUT: 1}
@@ -49,6 +49,20 @@ class Candidate(NamedTuple):
     level: int
     requested_by: Rule | None
     ahead: int
+
+
+class Moment(NamedTuple):
+    """What planning reads of the present step, gathered once per step."""
+
+    now: frozenset[Predicate]  # true at the present step
+    index: Mapping[Predicate, tuple[int, ...]]  # each remembered predicate's ages, youngest first
+    remembered: frozenset[Predicate]  # every predicate with a retrievable age
+    here: str  # the subject's place
+    available: frozenset[Predicate]  # the actions it can take now
+
+    @classmethod
+    def of(cls, memory: WorkingMemory, here: str, available: frozenset[Predicate]) -> Moment:
+        return cls(memory.at(0), memory.index(), memory.remembered_now(), here, available)
 
 
 class Planner:
@@ -122,16 +136,20 @@ class Planner:
 
         A predictor that already holds without any action asks for nothing.
         """
+        return self.plan_at(conjunction, Moment.of(memory, here, available))
+
+    def plan_at(self, conjunction: Conjunction, moment: Moment) -> tuple[Predicate | None, Predicate | None, int]:
+        """:meth:`plan` at a moment gathered once for the step's predictors."""
         needed, recalled = self.prerequisites(conjunction)
-        if not needed <= memory.at(0) or (recalled and not recalled <= memory.remembered_now()):
+        if not needed <= moment.now or not recalled <= moment.remembered:
             return None, None, 0
-        return self.plan_checked(conjunction, memory, here, available)
+        return self.plan_checked(conjunction, moment)
 
     def plan_checked(
-        self, conjunction: Conjunction, memory: WorkingMemory, here: str, available: frozenset[Predicate]
+        self, conjunction: Conjunction, moment: Moment
     ) -> tuple[Predicate | None, Predicate | None, int]:
-        """:meth:`plan` for a predictor whose :meth:`prerequisites` the caller has checked already."""
-        now, index = memory.at(0), memory.index()
+        """:meth:`plan_at` for a predictor whose :meth:`prerequisites` the caller has checked already."""
+        now, index, here, available = moment.now, moment.index, moment.here, moment.available
         terms = self._terms(conjunction)
         blocked: Predicate | None = None
         for d in range(self.lookahead + 1):

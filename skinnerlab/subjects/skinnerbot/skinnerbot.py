@@ -29,7 +29,7 @@ from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistr
 from skinnerlab.subjects.skinnerbot.merit import demerit, merit
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
-from skinnerlab.subjects.skinnerbot.selection import Planner
+from skinnerlab.subjects.skinnerbot.selection import Moment, Planner
 from skinnerlab.subjects.skinnerbot.working_memory import WorkingMemory
 from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
 
@@ -77,6 +77,8 @@ class Skinnerbot(Subject):
         self._t = 0
         window = getattr(parameters, "nonstationarity", None)
         self._window = window.window if window is not None else 10
+        self._request_discount: float = getattr(parameters, "request_discount", 1.0)
+        self._can_goals: dict[Predicate, Predicate] = {}  # action → CAN(action)
         for predicate in sorted(context.primary_reinforcers):
             self._acquire(predicate, 0, "primary", 0, reason="primary")
         if fixed is not None:
@@ -413,12 +415,11 @@ class Skinnerbot(Subject):
         registry = self.registry
         parameters: SkinnerbotParameters = self.parameters  # type: ignore[assignment]
         counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
-        excluded = state.excluded
-        singles_table = [c for c in registry.singles() if excluded.isdisjoint(c)]
+        singles_table = list(filter(state.excluded.isdisjoint, registry.singles()))
         # The population statistics of rates and reward counts: over the single terms alone (the
         # best predicates) and over the whole table (the best conjunctions).
         sums = _sums(singles_table, counts, baseline, rewarded)
-        whole = [a + b for a, b in zip(sums, _sums((NULL, *state.larger), counts, baseline, rewarded), strict=True)]
+        whole = [a + b for a, b in zip(sums, _sums([NULL, *state.larger], counts, baseline, rewarded), strict=True)]
         size = len(singles_table) + 1 + len(state.larger)
         rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
 
@@ -437,15 +438,13 @@ class Skinnerbot(Subject):
                 singles = [c.terms[0] for c in table if len(c) == 1 and c.terms[0].predicate in chosen]
         else:
             singles = [c.terms[0] for c in held if len(c) == 1]
-        own, joined = state.larger, registry.joined
+        own, extensions, max_terms = state.larger, registry.extensions, parameters.max_terms
         for conjunction in held:
-            if conjunction is NULL or len(conjunction) >= parameters.max_terms:
+            if conjunction is NULL or len(conjunction) >= max_terms:
                 continue  # the null conjunction joined with a term is that term, already kept
-            for term in singles:
-                if term not in conjunction:
-                    larger = joined(conjunction, term)
-                    if larger not in own:
-                        state.add_larger(registry, larger)
+            for larger in extensions(conjunction, singles):
+                if larger not in own:
+                    state.add_larger(registry, larger)
 
     def _acquire_from(self, predictor: LivePredictor, t: int) -> None:
         """Stimuli in a good predictor's antecedent become conditioned reinforcers (§2.4, Amb-10),
@@ -484,8 +483,9 @@ class Skinnerbot(Subject):
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
         merit times its own, discounted, A22), then a direct action before a requested one, then
         the least look-ahead."""
-        memory, plan, prerequisites = self.memory, self.planner.plan_checked, self.planner.prerequisites
-        now, remembered = memory.at(0), memory.remembered_now()
+        plan, prerequisites = self.planner.plan_checked, self.planner.prerequisites
+        moment = Moment.of(self.memory, here, available)
+        now, remembered = moment.now, moment.remembered
         self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
         goals: dict[int, list[ReinforcerState]] = {}
         for state in self.reinforcers.values():
@@ -497,14 +497,14 @@ class Skinnerbot(Subject):
             for state in goals[level]:
                 for predictor in state.predictors:
                     needed, recalled = prerequisites(predictor.conjunction)
-                    if not needed <= now or (recalled and not recalled <= remembered):
+                    if not needed <= now or not recalled <= remembered:
                         continue  # a stimulus it needs is absent: no plan can satisfy it
-                    action, block, ahead = plan(predictor.conjunction, memory, here, available)
+                    action, block, ahead = plan(predictor.conjunction, moment)
                     if action is not None:
                         rank = -predictor.merit
                         candidates.append((rank, 0, ahead, rank, predictor.id, action, predictor, None))
                     elif block is not None:
-                        candidates.extend(self._requests(predictor, block, level, available, here))
+                        candidates.extend(self._requests(predictor, block, level, moment))
             if candidates:
                 candidates.sort(key=lambda c: c[:5])
                 first = candidates[0][:4]
@@ -513,14 +513,14 @@ class Skinnerbot(Subject):
                 return chosen[5], chosen[6], chosen[7]
         return None
 
-    def _requests(
-        self, requester: LivePredictor, action: Predicate, level: int, available: frozenset[Predicate], here: str
-    ) -> list[tuple]:
+    def _requests(self, requester: LivePredictor, action: Predicate, level: int, moment: Moment) -> list[tuple]:
         """A blocked predictor requests the CAN goal of its missing action (§2.4-§2.5): the goal's
         applicable predictors, ranked by the chain's merit. An unknown goal is acquired."""
         if action not in self.actions:
             return []  # an impasse is an action the subject has but cannot take here (§2.4)
-        goal = Predicate(CAN, action)
+        goal = self._can_goals.get(action)
+        if goal is None:
+            goal = self._can_goals[action] = Predicate(CAN, action)
         helpers = self.reinforcers.get(goal)
         if helpers is None:
             if not self.learning:
@@ -532,10 +532,10 @@ class Skinnerbot(Subject):
         if plans is None:  # planned once per step, however many predictors request the goal
             plans = self._helper_plans[goal] = []
             for helper in helpers.predictors:
-                helped, _, ahead = self.planner.plan(helper.conjunction, self.memory, here, available)
+                helped, _, ahead = self.planner.plan_at(helper.conjunction, moment)
                 if helped is not None:
                     plans.append((helper, helped, ahead))
-        discount = getattr(self.parameters, "request_discount", 1.0)
+        discount = self._request_discount
         # the chain's worth: the requester's merit, times the helper's, discounted for the extra
         # step a request needs before the requester can act
         return [

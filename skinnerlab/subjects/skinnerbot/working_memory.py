@@ -12,7 +12,7 @@ action selection, which terms hold or can be made to hold a step or two ahead.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, KeysView, Mapping
+from collections.abc import Iterable, Mapping
 from typing import NamedTuple
 
 from skinnerlab.language.predicate import Predicate
@@ -50,6 +50,7 @@ class WorkingMemory:
         self._steps: deque[tuple[_Fact, ...]] = deque(maxlen=self.depth)
         self._facts: dict[Predicate, _Fact] = {}
         self._ages: dict[Predicate, tuple[int, ...]] | None = None  # rebuilt once per step
+        self._remembered: frozenset[Predicate] | None = None  # its keys, for subset tests
 
     def _fact(self, predicate: Predicate) -> _Fact:
         """What working memory needs of a predicate, made once: its persistence and its terms."""
@@ -82,7 +83,7 @@ class WorkingMemory:
         self.history.appendleft(present)
         self._steps.appendleft(tuple(map(self._fact, present)))
         self.actions.appendleft(None)
-        self._ages = None
+        self._ages = self._remembered = None
 
     def note(self, predicate: Predicate) -> None:
         """Add a predicate to the present step (an internal one, once it is known)."""
@@ -99,7 +100,7 @@ class WorkingMemory:
         previous = self.actions[0]
         if previous is not None:
             self._set_present(self.history[0] - {previous})
-            self._ages = None
+            self._ages = self._remembered = None
         self.act(action)
 
     def _add_now(self, predicate: Predicate) -> None:
@@ -110,6 +111,7 @@ class WorkingMemory:
         ages = self._ages
         if ages is not None:  # age 0 is within every persistence: extend the index, do not rebuild it
             ages[predicate] = (0, *ages.get(predicate, ()))
+            self._remembered = None
 
     def _set_present(self, present: frozenset[Predicate]) -> None:
         self.history[0] = present
@@ -138,9 +140,12 @@ class WorkingMemory:
         """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
         return self.index().get(predicate, ())
 
-    def remembered_now(self) -> KeysView[Predicate]:
+    def remembered_now(self) -> frozenset[Predicate]:
         """Every predicate with a retrievable age."""
-        return self.index().keys()
+        remembered = self._remembered
+        if remembered is None:
+            remembered = self._remembered = frozenset(self.index())
+        return remembered
 
     def age_of(self, predicate: Predicate, *, since: int = 0) -> int | None:
         """The age of the latest step, at ``since`` steps ago or earlier, at which ``predicate`` was
