@@ -1,17 +1,17 @@
 """Predicates: the ground atoms the skinnerbot perceives, does and predicts (§2.2).
 
 A predicate is a name and one argument, which may itself be a predicate: ``AT(sw1-loc)``,
-``NOT(reinforced)``, ``CAN(PRESS(switch1))``. Predicates are interned: building the same
-predicate twice gives the same object, so equality is identity and hashing is free. They are
-dictionary keys in the learner's per-step loop, which makes that matter. Their hash is derived
-from their text, not their address, so set and dict orders are the same in every run.
+``NOT(reinforced)``, ``CAN(PRESS(switch1))``. Predicates are symbols (:mod:`.symbol`): interned, so equality is
+identity, and hashed in C from their text, so set and dict orders are the same in every run. They
+are dictionary keys in the learner's per-step loop, which makes that matter.
 """
 
 from __future__ import annotations
 
 import re
 from typing import ClassVar
-from zlib import crc32
+
+from skinnerlab.language.symbol import Symbol
 
 __all__ = ["NAME", "Predicate"]
 
@@ -21,10 +21,8 @@ NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*")
 _ARGUMENT = re.compile(r"\$?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*|\*")
 
 
-class Predicate:
+class Predicate(Symbol):
     """An immutable, interned predicate ``NAME(argument)``."""
-
-    __slots__ = ("__weakref__", "_hash", "_text", "argument", "name")
 
     _interned: ClassVar[dict[tuple[str, str | Predicate], Predicate]] = {}
 
@@ -44,42 +42,14 @@ class Predicate:
             raise ValueError(f"a predicate name is letters, digits, '_' and inner '-', not {name!r}")
         if isinstance(argument, str) and not _ARGUMENT.fullmatch(argument):
             raise ValueError(f"a predicate argument is a name or a predicate, not {argument!r}")
-        self = object.__new__(cls)
-        text = f"{name}({argument})"
+        self = super().__new__(cls, f"{name}({argument})")
         object.__setattr__(self, "name", name)
         object.__setattr__(self, "argument", argument)
-        object.__setattr__(self, "_text", text)
-        object.__setattr__(self, "_hash", crc32(text.encode()))
         cls._interned[key] = self
         return self
 
-    def __setattr__(self, key: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable")
-
-    def __delattr__(self, key: str) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable")
-
-    # Interning makes identity the equality; the default object __eq__ is exactly that.
-    def __hash__(self) -> int:
-        return self._hash
-
     def __reduce__(self) -> tuple[type[Predicate], tuple[str, str | Predicate]]:
         return (Predicate, (self.name, self.argument))
-
-    def __copy__(self) -> Predicate:
-        return self
-
-    def __deepcopy__(self, memo: dict) -> Predicate:
-        return self
-
-    def __str__(self) -> str:
-        return self._text
-
-    def __repr__(self) -> str:
-        return f"Predicate({self._text!r})"
-
-    def __lt__(self, other: Predicate) -> bool:
-        return self._text < other._text
 
     @property
     def innermost(self) -> str:

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from enum import StrEnum
 from typing import ClassVar
-from zlib import crc32
 
 from skinnerlab.language.predicate import Predicate
+from skinnerlab.language.symbol import Symbol
 
 __all__ = ["TemporalTag", "Term"]
 
@@ -33,10 +33,9 @@ class TemporalTag(StrEnum):
         return ", ".join(f":{tag.value}" for tag in cls)
 
 
-class Term:
-    """An immutable, interned temporal predicate such as ``PRESS(switch1):past``."""
-
-    __slots__ = ("__weakref__", "_hash", "_text", "predicate", "tag")
+class Term(Symbol):
+    """An immutable, interned temporal predicate such as ``PRESS(switch1):past``: a symbol
+    (:mod:`.symbol`), so equality is identity and hashing runs in C."""
 
     _interned: ClassVar[dict[tuple[Predicate, TemporalTag], Term]] = {}
 
@@ -51,38 +50,11 @@ class Term:
         if not isinstance(predicate, Predicate):
             raise TypeError(f"a term needs a Predicate, not {predicate!r}")
         tag = TemporalTag(tag)
-        self = object.__new__(cls)
-        text = str(predicate) if tag is TemporalTag.NOW else f"{predicate}:{tag.value}"
+        self = super().__new__(cls, str(predicate) if tag is TemporalTag.NOW else f"{predicate}:{tag.value}")
         object.__setattr__(self, "predicate", predicate)
         object.__setattr__(self, "tag", tag)
-        object.__setattr__(self, "_text", text)
-        object.__setattr__(self, "_hash", crc32(text.encode()))
         cls._interned[key] = self
         return self
 
-    def __setattr__(self, key: str, value: object) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable")
-
-    def __delattr__(self, key: str) -> None:
-        raise AttributeError(f"{type(self).__name__} is immutable")
-
-    def __hash__(self) -> int:
-        return self._hash
-
     def __reduce__(self) -> tuple[type[Term], tuple[Predicate, TemporalTag]]:
         return (Term, (self.predicate, self.tag))
-
-    def __copy__(self) -> Term:
-        return self
-
-    def __deepcopy__(self, memo: dict) -> Term:
-        return self
-
-    def __str__(self) -> str:
-        return self._text
-
-    def __repr__(self) -> str:
-        return f"Term({self._text!r})"
-
-    def __lt__(self, other: Term) -> bool:
-        return self._text < other._text

@@ -5,10 +5,12 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
+import operator
 import os
 import pickle
 import subprocess
 import sys
+import zlib
 
 import pytest
 
@@ -201,6 +203,64 @@ def test_equal_values_have_equal_hashes() -> None:
     assert p == q
     assert hash(p) == hash(q)
     assert hash(p.rule) == hash(Predictor(WATER, a))
+
+
+# --- symbols: hashed in C, nothing else of int ---------------------------------------------------
+
+# Two predicates whose texts share a CRC-32 (found by a search over random names): the hash of
+# each, but they are different symbols.
+COLLIDING = (Predicate("SEE", "pgsuoskd"), Predicate("SEE", "qzexy"))
+
+
+def test_a_symbol_hashes_as_its_texts_crc32() -> None:
+    assert hash(SEE_LIGHT) == zlib.crc32(b"SEE(light)")
+    assert hash(Term(PRESS_1, TemporalTag.PAST)) == zlib.crc32(b"PRESS(switch1):past")
+    assert type(SEE_LIGHT).__hash__ is int.__hash__  # the C slot, not a Python method
+
+
+def test_symbols_sharing_a_crc_stay_distinct() -> None:
+    a, b = COLLIDING
+    assert hash(a) == hash(b)
+    assert a != b and a.__eq__(b) is False and a is not b
+    table = {a: "first", b: "second"}
+    assert table[a] == "first" and table[b] == "second"
+    assert len({a, b, Term(a), Term(b)}) == 4
+    assert Term(a) != Term(b)
+
+
+def test_symbols_are_not_numbers() -> None:
+    term = Term(SEE_LIGHT)
+    for value in (SEE_LIGHT, term):
+        assert value != int(value)  # equality is identity, never the number
+        assert bool(value)
+        for operation in (
+            lambda v: v + 1,
+            lambda v: 1 + v,
+            lambda v: v - 1,
+            lambda v: v * 2,
+            lambda v: v // 2,
+            lambda v: -v,
+            lambda v: v & 1,
+            lambda v: v << 1,
+            lambda v: v < 3,
+            lambda v: operator.lt(3, v),
+            lambda v: v >= 0,
+        ):
+            with pytest.raises(TypeError):
+                operation(value)
+    assert f"{SEE_LIGHT:>12}|{term:<12}|" == "  SEE(light)|SEE(light)  |"
+    assert str(SEE_LIGHT) == "SEE(light)" and repr(SEE_LIGHT) == "Predicate('SEE(light)')"
+
+
+def test_symbols_order_by_text_against_each_other_only() -> None:
+    a, b = Predicate("AT", "x"), Predicate("SEE", "light")
+    assert a < b and a <= b and b > a and b >= a and a <= a and a >= a
+    assert Term(a) < Term(b) and Term(a, TemporalTag.PAST) > Term(a)
+    light = SEE_LIGHT
+    assert light < Term(light, TemporalTag.FUT)  # mixed: by text, like sorting their texts
+    for other in ("SEE(light)", 3):
+        with pytest.raises(TypeError):
+            _ = light < other  # type: ignore[operator]
 
 
 # --- pickling ----------------------------------------------------------------------------------

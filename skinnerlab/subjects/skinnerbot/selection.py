@@ -145,9 +145,7 @@ class Planner:
             return None, None, 0
         return self.plan_checked(conjunction, moment)
 
-    def plan_checked(
-        self, conjunction: Conjunction, moment: Moment
-    ) -> tuple[Predicate | None, Predicate | None, int]:
+    def plan_checked(self, conjunction: Conjunction, moment: Moment) -> tuple[Predicate | None, Predicate | None, int]:
         """:meth:`plan_at` for a predictor whose :meth:`prerequisites` the caller has checked already."""
         now, index, here, available = moment.now, moment.index, moment.here, moment.available
         terms = self._terms(conjunction)
