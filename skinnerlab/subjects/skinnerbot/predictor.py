@@ -7,6 +7,7 @@ from collections import deque
 from dataclasses import dataclass, field
 
 from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.predictor import Predictor
 from skinnerlab.records import PredictorRecord
 from skinnerlab.subjects.skinnerbot.merit import demerit, merit
@@ -28,6 +29,8 @@ class LivePredictor:
     successes: int = 0
     recent: deque[bool] = field(init=False)
     alive: bool = True
+    # the stimuli it needs true now and remembered, whatever the plan (selection's quick test)
+    prerequisites: tuple[frozenset[Predicate], frozenset[Predicate]] = (frozenset(), frozenset())
 
     def __post_init__(self) -> None:
         self.recent = deque(maxlen=self.window_size)

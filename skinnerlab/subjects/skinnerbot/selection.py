@@ -73,12 +73,12 @@ class Planner:
         self.lookahead = lookahead
         self.move = move
         self.place = place
-        self._compiled: dict[Conjunction, tuple[tuple[Predicate, TemporalTag, int], ...]] = {}
+        self._compiled: dict[Conjunction, tuple[tuple[Predicate, int | None, int], ...]] = {}
         self._needed: dict[Conjunction, frozenset[Predicate]] = {}
         self._recalled: dict[Conjunction, frozenset[Predicate]] = {}
         self._prerequisites: dict[Conjunction, tuple[frozenset[Predicate], frozenset[Predicate]]] = {}
 
-    def _terms(self, conjunction: Conjunction) -> tuple[tuple[Predicate, TemporalTag, int], ...]:
+    def _terms(self, conjunction: Conjunction) -> tuple[tuple[Predicate, int | None, int], ...]:
         compiled = self._compiled.get(conjunction)
         if compiled is None:
             self._compile(conjunction)
@@ -96,10 +96,11 @@ class Planner:
         return needed
 
     def _compile(self, conjunction: Conjunction) -> None:
+        # each term as (predicate, step offset of its tag or None for :past, kind)
         compiled = self._compiled[conjunction] = tuple(
             (
                 term.predicate,
-                term.tag,
+                _OFFSET.get(term.tag),
                 _ACTION
                 if term.predicate in self.actions or term.predicate.name == self.move
                 else _PLACE
@@ -109,15 +110,11 @@ class Planner:
             for term in conjunction.terms
         )
         self._needed[conjunction] = frozenset(
-            predicate
-            for predicate, tag, kind in compiled
-            if kind == _SENSE and tag in (TemporalTag.NOW, TemporalTag.FUT)
+            predicate for predicate, offset, kind in compiled if kind == _SENSE and offset is not None and offset >= 0
         )
         # a remembered stimulus (:prev, :past) must be in memory now, at some age, whatever the plan
         self._recalled[conjunction] = frozenset(
-            predicate
-            for predicate, tag, kind in compiled
-            if kind == _SENSE and tag in (TemporalTag.PREV, TemporalTag.PAST)
+            predicate for predicate, offset, kind in compiled if kind == _SENSE and (offset is None or offset < 0)
         )
 
     def prerequisites(self, conjunction: Conjunction) -> tuple[frozenset[Predicate], frozenset[Predicate]]:
@@ -174,7 +171,7 @@ class Planner:
 
     def _solve(
         self,
-        terms: Sequence[tuple[Predicate, TemporalTag, int]],
+        terms: Sequence[tuple[Predicate, int | None, int]],
         d: int,
         index: Mapping[Predicate, tuple[int, ...]],
         now: frozenset[Predicate],
@@ -187,10 +184,10 @@ class Planner:
         act_next: Predicate | None = None
         place_next: str | None = None
         place_after: str | None = None
-        for predicate, tag, kind in terms:
-            if tag is TemporalTag.PAST:
+        for predicate, offset, kind in terms:
+            if offset is None:  # :past
                 # true at some step before T+d: remembered, or made true now (action) or at T+1 (place)
-                since = 1 if kind == _ACTION else max(0, 1 - d)
+                since = 1 if kind == _ACTION or d == 0 else 0
                 ages = index.get(predicate)
                 if ages and ages[-1] >= since:  # its oldest remembered age is late enough
                     continue
@@ -205,7 +202,7 @@ class Planner:
                 else:
                     return None
                 continue
-            j = d + _OFFSET[tag]
+            j = d + offset
             if j < 0:
                 if -j not in index.get(predicate, ()):
                     return None

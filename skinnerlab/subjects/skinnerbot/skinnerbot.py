@@ -156,6 +156,7 @@ class Skinnerbot(Subject):
         ident = identifier if identifier is not None else self.next_id
         self.next_id = max(self.next_id, ident) + 1
         predictor = LivePredictor(ident, reinforcer, conjunction, t, self._window)
+        predictor.prerequisites = self.planner.prerequisites(conjunction)
         reinforcer.predictors.append(predictor)
         self.by_conjunction.setdefault(conjunction, []).append(predictor)
         if record:
@@ -483,7 +484,7 @@ class Skinnerbot(Subject):
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
         merit times its own, discounted, A22), then a direct action before a requested one, then
         the least look-ahead."""
-        plan, prerequisites = self.planner.plan_checked, self.planner.prerequisites
+        plan = self.planner.plan_checked
         moment = Moment.of(self.memory, here, available)
         now, remembered = moment.now, moment.remembered
         self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
@@ -496,7 +497,7 @@ class Skinnerbot(Subject):
             candidates: list[tuple] = []
             for state in goals[level]:
                 for predictor in state.predictors:
-                    needed, recalled = prerequisites(predictor.conjunction)
+                    needed, recalled = predictor.prerequisites
                     if not needed <= now or not recalled <= remembered:
                         continue  # a stimulus it needs is absent: no plan can satisfy it
                     action, block, ahead = plan(predictor.conjunction, moment)
@@ -531,8 +532,12 @@ class Skinnerbot(Subject):
         plans = self._helper_plans.get(goal)
         if plans is None:  # planned once per step, however many predictors request the goal
             plans = self._helper_plans[goal] = []
+            now, remembered, plan = moment.now, moment.remembered, self.planner.plan_checked
             for helper in helpers.predictors:
-                helped, _, ahead = self.planner.plan_at(helper.conjunction, moment)
+                needed, recalled = helper.prerequisites
+                if not needed <= now or not recalled <= remembered:
+                    continue
+                helped, _, ahead = plan(helper.conjunction, moment)
                 if helped is not None:
                     plans.append((helper, helped, ahead))
         discount = self._request_discount
