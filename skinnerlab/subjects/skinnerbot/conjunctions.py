@@ -9,6 +9,7 @@ these global counts from the step it was acquired or last reset (see :mod:`.rein
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterable
 
 from skinnerlab.language.conjunction import Conjunction
@@ -32,7 +33,7 @@ class ConjunctionRegistry:
     """Every conjunction the learner keeps, with the number of steps each has been satisfied."""
 
     def __init__(self) -> None:
-        self.satisfied_count: dict[Conjunction, int] = {NULL: 0}
+        self.satisfied_count: Counter[Conjunction] = Counter({NULL: 0})
         self._single: dict[Term, Conjunction] = {}
         self._index: dict[Term, list[Conjunction]] = {}
         self._size: dict[Term, int] = {}
@@ -107,10 +108,8 @@ class ConjunctionRegistry:
             bucket = index.get(term)
             if bucket:
                 larger += filter(holds, bucket)
-        for conjunction in singles:
-            counts[conjunction] += 1
-        for conjunction in larger:
-            counts[conjunction] += 1
+        counts.update(singles)  # counted in C
+        counts.update(larger)
         return singles, larger
 
     def __len__(self) -> int:

@@ -8,7 +8,7 @@ its place in the chain (level 0 is primary; each link back adds one).
 
 from __future__ import annotations
 
-from collections import defaultdict
+from collections import Counter
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -36,7 +36,7 @@ class ReinforcerState:
     acquired: int
     excluded: frozenset[Term]  # its own :now and :fut terms never explain it
     baseline: dict[Conjunction, int] = field(default_factory=dict)
-    rewarded: defaultdict[Conjunction, int] = field(default_factory=lambda: defaultdict(int))
+    rewarded: Counter[Conjunction] = field(default_factory=Counter)
     larger: set[Conjunction] = field(default_factory=set)  # its conjunctions of two or more terms
     predictors: list[LivePredictor] = field(default_factory=list)
     deleted: dict[Conjunction, int] = field(default_factory=dict)  # conjunction → step its predictor went
@@ -47,7 +47,7 @@ class ReinforcerState:
     def start_counting(self, registry: ConjunctionRegistry) -> None:
         """Counts from now on: take the current global counts as the baseline (acquisition, reset)."""
         self.baseline = dict(registry.satisfied_count)
-        self.rewarded = defaultdict(int)
+        self.rewarded = Counter()
 
     def samples(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> int:
         """How often ``conjunction`` was satisfied since this reinforcer was acquired or reset."""

@@ -78,7 +78,11 @@ class Skinnerbot(Subject):
         window = getattr(parameters, "nonstationarity", None)
         self._window = window.window if window is not None else 10
         self._request_discount: float = getattr(parameters, "request_discount", 1.0)
+        self._only_primary = getattr(parameters, "reinforced_by", "acquired") == "primary"
+        self._while_present = getattr(parameters, "stimulus_counting", "onset") == "presence"
         self._can_goals: dict[Predicate, Predicate] = {}  # action → CAN(action)
+        self._instrumental_terms: dict[Conjunction, frozenset[Term]] = {}
+        self._stimuli: dict[Conjunction, tuple[Predicate, ...]] = {}  # the stimuli in its terms, in order
         for predicate in sorted(context.primary_reinforcers):
             self._acquire(predicate, 0, "primary", 0, reason="primary")
         if fixed is not None:
@@ -218,7 +222,7 @@ class Skinnerbot(Subject):
 
     def _not_reinforced(self) -> bool:
         """No reinforcer (CAN goals aside; or, by choice, no primary one) is in working memory (Amb-4)."""
-        only_primary = getattr(self.parameters, "reinforced_by", "acquired") == "primary"
+        only_primary = self._only_primary
         remembered = self.memory.index()
         for state in self.reinforcers.values():
             if state.kind == "can" or (only_primary and state.kind != "primary"):
@@ -236,7 +240,7 @@ class Skinnerbot(Subject):
         now = self.memory.at(0)
         if predicate not in now:
             return False
-        if state.kind == "can" or getattr(self.parameters, "stimulus_counting", "onset") == "presence":
+        if state.kind == "can" or self._while_present:
             return True
         return predicate not in self.memory.at(1)
 
@@ -251,10 +255,8 @@ class Skinnerbot(Subject):
             state.received_count += 1
             rewarded, excluded, own = state.rewarded, state.excluded, state.larger
             rewarded[NULL] += 1
-            for conjunction in filter(excluded.isdisjoint, singles):
-                rewarded[conjunction] += 1
-            for conjunction in filter(own.__contains__, larger):
-                rewarded[conjunction] += 1
+            rewarded.update(filter(excluded.isdisjoint, singles))  # counted in C
+            rewarded.update(filter(own.__contains__, larger))
         successes: dict[Predicate, list[LivePredictor]] = {}
         by_conjunction = self.by_conjunction
         for conjunction in [*filter(by_conjunction.__contains__, satisfied)]:
@@ -372,13 +374,16 @@ class Skinnerbot(Subject):
 
     def _instrumental(self, conjunction: Conjunction) -> frozenset[Term]:
         """The terms an action makes true: actions, and places at ``:fut`` (GOTO(x) makes AT(x):fut)."""
-        return frozenset(
-            term
-            for term in conjunction.terms
-            if term.predicate in self.actions
-            or term.predicate.name == MOVE
-            or (term.predicate.name == PLACE and term.tag is TemporalTag.FUT)
-        )
+        found = self._instrumental_terms.get(conjunction)
+        if found is None:
+            found = self._instrumental_terms[conjunction] = frozenset(
+                term
+                for term in conjunction.terms
+                if term.predicate in self.actions
+                or term.predicate.name == MOVE
+                or (term.predicate.name == PLACE and term.tag is TemporalTag.FUT)
+            )
+        return found
 
     def _create(self, state: ReinforcerState, table: list[Conjunction], t: int, reason: str) -> None:
         """New predictors from the best-scoring conjunctions that predicted this reward (§2.6);
@@ -451,10 +456,14 @@ class Skinnerbot(Subject):
         """Stimuli in a good predictor's antecedent become conditioned reinforcers (§2.4, Amb-10),
         one level below the goal; a known one moves up when this chain is shorter (A20)."""
         level = predictor.reinforcer.level + 1
-        for term in predictor.conjunction:
-            predicate = term.predicate
-            if predicate.name in (PLACE, *_INTERNAL) or predicate in self.actions or predicate.name == MOVE:
-                continue
+        stimuli = self._stimuli.get(predictor.conjunction)
+        if stimuli is None:
+            stimuli = self._stimuli[predictor.conjunction] = tuple(
+                term.predicate
+                for term in predictor.conjunction
+                if not (term.predicate.name in (PLACE, MOVE, *_INTERNAL) or term.predicate in self.actions)
+            )
+        for predicate in stimuli:
             known = self.reinforcers.get(predicate)
             if known is None:
                 self._acquire(predicate, level, "stimulus", t, f"in predictor {predictor.id}")
@@ -468,14 +477,18 @@ class Skinnerbot(Subject):
         if not available:
             return Decision(None, internal=internal)
         exploration = self.parameters.exploration
-        options = sorted(available)
         if exploration > 0 and self.rng.random() < exploration:
-            return Decision(options[self.rng.randrange(len(options))], internal=internal)
+            return Decision(self._any_of(available), internal=internal)
         chosen = self._best(available, here)
         if chosen is None:
-            return Decision(options[self.rng.randrange(len(options))], internal=internal)
+            return Decision(self._any_of(available), internal=internal)
         action, predictor, requester = chosen
         return Decision(action, predictor.id, requester.id if requester is not None else None, internal=internal)
+
+    def _any_of(self, available: frozenset[Predicate]) -> Predicate:
+        """An action at random (exploring, or clueless), drawn in a fixed order for reproducibility."""
+        options = sorted(available)
+        return options[self.rng.randrange(len(options))]
 
     def _best(
         self, available: frozenset[Predicate], here: str
