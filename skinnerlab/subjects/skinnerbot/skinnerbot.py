@@ -390,13 +390,12 @@ class Skinnerbot(Subject):
         ``table`` is the satisfied conjunctions of the reinforcer's table."""
         taken = {p.conjunction for p in state.predictors}
         cooldown = self.parameters.deletion.cooldown  # type: ignore[union-attr]
-        if cooldown:
-            taken.update(c for c, when in state.deleted.items() if t - when < cooldown)
+        deleted = state.deleted if cooldown else {}
         counts, baseline, rewarded = self.registry.satisfied_count, state.baseline, state.rewarded
         scored = []
         for c in table:
-            if c is NULL or c in taken:
-                continue
+            if c is NULL or c in taken or (c in deleted and t - deleted[c] < cooldown):
+                continue  # a predictor already, or displaced too recently to be proposed again
             r = rewarded.get(c, 0)  # merit is 0 for a conjunction never rewarded
             scored.append((merit(r, counts[c] - baseline.get(c, 0)) if r else 0.0, c))
         if not scored:
