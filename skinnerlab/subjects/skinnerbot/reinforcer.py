@@ -9,6 +9,7 @@ its place in the chain (level 0 is primary; each link back adds one).
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -63,10 +64,10 @@ class ReinforcerState:
             return not (conjunction.term_set & self.excluded)
         return conjunction in self.larger
 
-    def in_table(self, satisfied: list[Conjunction]) -> list[Conjunction]:
-        """The conjunctions of ``satisfied`` that belong to this reinforcer's table, in order."""
-        excluded, own = self.excluded, self.larger
-        return [c for c in satisfied if (c in own if len(c) > 1 else excluded.isdisjoint(c))]
+    def in_table(self, singles: Iterable[Conjunction], larger: Iterable[Conjunction]) -> list[Conjunction]:
+        """The satisfied conjunctions (one-term and larger ones) of this reinforcer's table, in
+        order, after the null conjunction."""
+        return [NULL, *filter(self.excluded.isdisjoint, singles), *filter(self.larger.__contains__, larger)]
 
     def add_larger(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> bool:
         """Start counting a larger conjunction for this reinforcer, from zero (Amb-7)."""

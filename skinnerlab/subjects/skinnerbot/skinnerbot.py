@@ -266,7 +266,7 @@ class Skinnerbot(Subject):
             return
         for state in received:
             if state.predicate in self.reinforcers:
-                self._rewarded(state, successes.get(state.predicate, []), satisfied, t)
+                self._rewarded(state, successes.get(state.predicate, []), singles, larger, t)
 
     def _apply(
         self, predictor: LivePredictor, success: bool, t: int, successes: dict[Predicate, list[LivePredictor]]
@@ -324,7 +324,12 @@ class Skinnerbot(Subject):
         )
 
     def _rewarded(
-        self, state: ReinforcerState, successful: list[LivePredictor], satisfied: list[Conjunction], t: int
+        self,
+        state: ReinforcerState,
+        successful: list[LivePredictor],
+        singles: list[Conjunction],
+        larger: list[Conjunction],
+        t: int,
     ) -> None:
         """The reinforcer just arrived: deletion rules 2 and 3, creation, conjunction growth,
         and acquisition of conditioned reinforcers (§2.3, §2.4, §2.6)."""
@@ -362,7 +367,7 @@ class Skinnerbot(Subject):
         unexpected = not successful
         triggered = unexpected or state.false_alarm_since_reward
         if triggered or parameters.grow_on == "every-reward":
-            table = state.in_table(satisfied)
+            table = state.in_table(singles, larger)
             if triggered:
                 # The set of predictors is incomplete or wrong: look for better ones (§2.6).
                 self._create(state, table, t, "unexpected reward" if unexpected else "after a false alarm")
