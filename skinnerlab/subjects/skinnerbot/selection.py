@@ -77,6 +77,7 @@ class Planner:
         self._needed: dict[Conjunction, frozenset[Predicate]] = {}
         self._recalled: dict[Conjunction, frozenset[Predicate]] = {}
         self._prerequisites: dict[Conjunction, tuple[frozenset[Predicate], frozenset[Predicate]]] = {}
+        self._reach: dict[Conjunction, int] = {}  # the largest alignment d at which it can hold
 
     def _terms(self, conjunction: Conjunction) -> tuple[tuple[Predicate, int | None, int], ...]:
         compiled = self._compiled.get(conjunction)
@@ -109,6 +110,12 @@ class Planner:
             )
             for term in conjunction.terms
         )
+        limits = [
+            _latest(kind, predicate.name == self.move) - offset
+            for predicate, offset, kind in compiled
+            if offset is not None
+        ]
+        self._reach[conjunction] = min([self.lookahead, *limits])
         self._needed[conjunction] = frozenset(
             predicate for predicate, offset, kind in compiled if kind == _SENSE and offset is not None and offset >= 0
         )
@@ -116,6 +123,12 @@ class Planner:
         self._recalled[conjunction] = frozenset(
             predicate for predicate, offset, kind in compiled if kind == _SENSE and (offset is None or offset < 0)
         )
+
+    def reach(self, conjunction: Conjunction) -> int:
+        """The largest alignment ``d``, up to the look-ahead, at which every term of the predictor
+        can still hold (below 0: none); planning stops there."""
+        self._terms(conjunction)
+        return self._reach[conjunction]
 
     def prerequisites(self, conjunction: Conjunction) -> tuple[frozenset[Predicate], frozenset[Predicate]]:
         """The stimuli a predictor needs true now, and those it needs remembered (at any age),
@@ -147,7 +160,7 @@ class Planner:
         now, index, here, available = moment.now, moment.index, moment.here, moment.available
         terms = self._terms(conjunction)
         blocked: Predicate | None = None
-        for d in range(self.lookahead + 1):
+        for d in range(self._reach[conjunction] + 1):
             action = self._solve(terms, d, index, now, here)
             if action is None:
                 continue
@@ -253,3 +266,13 @@ class Planner:
                 return None  # only moves two steps on would be needed: nothing to do now
             return _FREE
         return act_now
+
+
+def _latest(kind: int, move: bool) -> int:
+    """The latest step after now (``j = d + offset``) at which :meth:`Planner._solve` can make a
+    term of this kind hold: an action only now (a move also at the next step), a place or a
+    stimulus up to two steps on. A term with tag offset ``o`` thus caps the alignment at
+    ``d <= latest - o``; beyond that, solving is futile."""
+    if kind == _ACTION:
+        return 1 if move else 0
+    return 2
