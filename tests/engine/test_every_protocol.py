@@ -64,3 +64,23 @@ def test_protocol_runs_with_the_random_subject(path: Path) -> None:
         assert trial.start <= trial.t
         assert trial.outcome in {None, "correct", "incorrect", "omission"}
     assert [t.trial for t in records.trials] == list(range(1, len(records.trials) + 1))
+
+
+def _plain(value: object) -> bool:
+    """JSON's own types exactly: a predicate is an int subclass and must never reach a record."""
+    if type(value) in (list, tuple):
+        return all(_plain(item) for item in value)  # type: ignore[attr-defined]
+    if type(value) is dict:
+        return all(type(key) is str and _plain(item) for key, item in value.items())  # type: ignore[attr-defined]
+    return type(value) in (str, int, float, bool, type(None))
+
+
+@pytest.mark.parametrize("path", FILES, ids=[path.name for path in FILES])
+def test_records_hold_plain_values_whatever_the_subject(path: Path) -> None:
+    """Every record a run writes (with the protocol's own subject, the learner for most) holds
+    text and numbers only, so its JSON in the trace is what it says."""
+    records = run(load_protocol(path).protocol, seed=1, max_steps=400)
+    for record in records.records:
+        fields = {name: getattr(record, name) for name in type(record).model_fields}
+        assert _plain(fields), record
+        assert type(record).model_validate_json(record.model_dump_json()) == record
