@@ -74,8 +74,6 @@ class Planner:
         self.move = move
         self.place = place
         self._compiled: dict[Conjunction, tuple[tuple[Predicate, int | None, int], ...]] = {}
-        self._needed: dict[Conjunction, frozenset[Predicate]] = {}
-        self._recalled: dict[Conjunction, frozenset[Predicate]] = {}
         self._prerequisites: dict[Conjunction, tuple[frozenset[Predicate], frozenset[Predicate]]] = {}
         self._reach: dict[Conjunction, int] = {}  # the largest alignment d at which it can hold
 
@@ -85,16 +83,6 @@ class Planner:
             self._compile(conjunction)
             compiled = self._compiled[conjunction]
         return compiled
-
-    def needed_now(self, conjunction: Conjunction) -> frozenset[Predicate]:
-        """Stimuli the predictor needs true now, at any alignment (a ``:now`` or ``:fut`` stimulus
-        term refers to now or, in look-ahead, to a step for which the present is assumed): a quick
-        test that rejects most predictors before planning."""
-        needed = self._needed.get(conjunction)
-        if needed is None:
-            self._compile(conjunction)
-            needed = self._needed[conjunction]
-        return needed
 
     def _compile(self, conjunction: Conjunction) -> None:
         # each term as (predicate, step offset of its tag or None for :past, kind)
@@ -116,12 +104,11 @@ class Planner:
             if offset is not None
         ]
         self._reach[conjunction] = min([self.lookahead, *limits])
-        self._needed[conjunction] = frozenset(
-            predicate for predicate, offset, kind in compiled if kind == _SENSE and offset is not None and offset >= 0
-        )
-        # a remembered stimulus (:prev, :past) must be in memory now, at some age, whatever the plan
-        self._recalled[conjunction] = frozenset(
-            predicate for predicate, offset, kind in compiled if kind == _SENSE and (offset is None or offset < 0)
+        # a stimulus at :now or :fut must be true now, at any alignment (in look-ahead the present is
+        # assumed to persist); one at :prev or :past must be in memory now, at some age
+        self._prerequisites[conjunction] = (
+            frozenset(p for p, offset, kind in compiled if kind == _SENSE and offset is not None and offset >= 0),
+            frozenset(p for p, offset, kind in compiled if kind == _SENSE and (offset is None or offset < 0)),
         )
 
     def reach(self, conjunction: Conjunction) -> int:
@@ -133,10 +120,8 @@ class Planner:
     def prerequisites(self, conjunction: Conjunction) -> tuple[frozenset[Predicate], frozenset[Predicate]]:
         """The stimuli a predictor needs true now, and those it needs remembered (at any age),
         whatever the plan: a quick test that rejects most predictors before planning."""
-        found = self._prerequisites.get(conjunction)
-        if found is None:
-            found = self._prerequisites[conjunction] = (self.needed_now(conjunction), self._recalled[conjunction])
-        return found
+        self._terms(conjunction)
+        return self._prerequisites[conjunction]
 
     def plan(
         self, conjunction: Conjunction, memory: WorkingMemory, here: str, available: frozenset[Predicate]

@@ -549,12 +549,8 @@ class Skinnerbot(Subject):
         plans = self._helper_plans.get(goal)
         if plans is None:  # planned once per step, however many predictors request the goal
             plans = self._helper_plans[goal] = []
-            now, remembered, plan = moment.now, moment.remembered, self.planner.plan_checked
             for helper in helpers.predictors:
-                needed, recalled = helper.prerequisites
-                if not needed <= now or not recalled <= remembered:
-                    continue
-                helped, _, ahead = plan(helper.conjunction, moment)
+                helped, _, ahead = self.planner.plan_at(helper.conjunction, moment)
                 if helped is not None:
                     plans.append((helper, helped, ahead))
         discount = self._request_discount

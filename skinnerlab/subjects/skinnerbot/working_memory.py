@@ -70,11 +70,6 @@ class WorkingMemory:
         """How many steps ``predicate`` stays retrievable after it was last true."""
         return self._fact(predicate).keep
 
-    def terms(self, predicate: Predicate) -> tuple[Term, Term, Term, Term]:
-        """The predicate's four temporal terms (now, prev, past, fut), made once."""
-        fact = self._fact(predicate)
-        return fact.now, fact.prev, fact.past, fact.fut
-
     # -- recording ------------------------------------------------------------------------------
 
     def perceive(self, predicates: Iterable[Predicate]) -> None:
