@@ -21,6 +21,10 @@ __all__ = [
 ]
 
 
+#: The most characters of a text an error quotes around its caret (a hostile text may be megabytes long).
+_CONTEXT_WIDTH = 80
+
+
 class SkinnerlabError(Exception):
     """Root of every error skinnerlab raises on purpose; ``exit_code`` is what the CLI exits with."""
 
@@ -45,10 +49,16 @@ class PredictorSyntaxError(SkinnerlabError, ValueError):
         return f"{self.line}:{self.column}: {self.message}\n{self.context()}"
 
     def context(self) -> str:
-        """The offending line of the text with a caret under the fault."""
+        """The offending line of the text with a caret under the fault (at most ~80 characters of it)."""
         lines = self.text.splitlines() or [""]
         source = lines[min(self.line, len(lines)) - 1]
-        return f"  {source}\n  {' ' * (self.column - 1)}^"
+        caret = self.column - 1
+        if len(source) > _CONTEXT_WIDTH:  # a long line: show the window around the fault
+            start = max(0, min(caret - _CONTEXT_WIDTH // 2, len(source) - _CONTEXT_WIDTH))
+            head, tail = ("..." if start else ""), ("..." if start + _CONTEXT_WIDTH < len(source) else "")
+            source = head + source[start : start + _CONTEXT_WIDTH] + tail
+            caret += len(head) - start
+        return f"  {source}\n  {' ' * caret}^"
 
     def __reduce__(self):  # keep the exception picklable for worker processes
         return (type(self), (self.message, self.text, self.line, self.column))

@@ -22,23 +22,43 @@ from skinnerlab.language.expression import (
     Uniform,
     VariableDuration,
 )
+from skinnerlab.language.limits import MAX_INTEGER
 
-__all__ = ["VariableDrawer", "domains", "draw_duration"]
+__all__ = ["MAX_DRAWN_STEPS", "VariableDrawer", "domains", "draw_duration"]
+
+
+#: The longest duration a draw returns, in steps (2**63 - 1, the language's MAX_INTEGER). Every draw
+#: is total: whatever the rule holds, the result is a whole number from 0 to this, never an error.
+MAX_DRAWN_STEPS = MAX_INTEGER
 
 
 def draw_duration(duration: Duration, rng: random.Random, bindings: Mapping[str, str]) -> int:
-    """A number of steps from a duration rule (``geometric(p)``: ≥ 1, mean ``1/p``)."""
+    """A number of steps from a duration rule (``geometric(p)``: ≥ 1, mean ``1/p``), at most MAX_DRAWN_STEPS."""
     if isinstance(duration, Fixed):
-        return duration.steps
+        return min(max(duration.steps, 0), MAX_DRAWN_STEPS)
     if isinstance(duration, Uniform):
-        return rng.randint(duration.low, duration.high)
+        return min(max(rng.randint(duration.low, duration.high), 0), MAX_DRAWN_STEPS)
     if isinstance(duration, Geometric):
-        if duration.p >= 1.0:
-            return 1
-        return 1 + int(math.log(1.0 - rng.random()) / math.log(1.0 - duration.p))
+        return _geometric(duration.p, rng)
     if isinstance(duration, VariableDuration):
-        return int(bindings[duration.variable])
+        return min(max(int(bindings[duration.variable]), 0), MAX_DRAWN_STEPS)
     raise TypeError(f"not a duration: {duration!r}")
+
+
+def _geometric(p: float, rng: random.Random) -> int:
+    """Steps until an event of chance ``p`` a step first happens (inverse transform), capped.
+
+    ``geometric(p)`` values are held to ``MIN_GEOMETRIC_P <= p <= 1``; below ~1e-16 ``1 - p``
+    rounds to 1 and the quotient is undefined, so those (and NaN) draw the cap rather than fail.
+    """
+    if p >= 1.0:
+        return 1
+    u = rng.random()
+    slope = math.log(1.0 - p) if p > 0.0 else 0.0  # NaN and p <= 0 never end: the cap
+    if not slope < 0.0:
+        return MAX_DRAWN_STEPS
+    steps = math.log(1.0 - u) / slope  # log(1 - u) is finite: u < 1
+    return MAX_DRAWN_STEPS if steps >= MAX_DRAWN_STEPS - 1 else 1 + int(steps)
 
 
 def domains(variables: Mapping[str, Generator]) -> dict[str, frozenset[str]]:

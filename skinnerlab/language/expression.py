@@ -15,6 +15,11 @@ Predicates inside expressions are *patterns*: their argument may be a trial vari
 (``PRESS($sample)``) or, in a box's action list, the wildcard ``*`` (``GOTO(*)``: every location).
 A pattern is an ordinary :class:`~skinnerlab.language.predicate.Predicate` whose argument text
 starts with ``$`` or is ``*``; :func:`substitute` binds it to a ground predicate.
+
+Durations are whole numbers of steps from 0 to ``MAX_INTEGER`` (2**63 - 1, :mod:`.limits`);
+``geometric(p)`` needs ``MIN_GEOMETRIC_P`` (1e-9, a mean of a billion steps) ≤ p ≤ 1, so that its
+draw is meaningful and always computable. The values check this when built, so a duration made
+in Python is held to the same limits as one parsed from a protocol.
 """
 
 from __future__ import annotations
@@ -23,9 +28,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TypeAlias
 
+from skinnerlab.language.limits import MAX_INTEGER
 from skinnerlab.language.predicate import Predicate
 
 __all__ = [
+    "MIN_GEOMETRIC_P",
     "WILDCARD",
     "AllOf",
     "Alternate",
@@ -53,6 +60,10 @@ __all__ = [
 ]
 
 WILDCARD = "*"
+
+#: The smallest chance of ending a ``geometric(p)`` duration each step: a mean of 10**9 steps, beyond
+#: any run, and far from the ~1e-16 below which ``1 - p`` rounds to 1 and the draw is undefined.
+MIN_GEOMETRIC_P = 1e-9
 
 
 def is_variable(text: str) -> bool:
@@ -199,6 +210,9 @@ class Fixed:
 
     steps: int
 
+    def __post_init__(self) -> None:
+        _check_steps(self.steps, "a fixed duration")
+
     def __str__(self) -> str:
         return str(self.steps)
 
@@ -210,6 +224,12 @@ class Uniform:
     low: int
     high: int
 
+    def __post_init__(self) -> None:
+        _check_steps(self.low, "uniform()'s low end")
+        _check_steps(self.high, "uniform()'s high end")
+        if self.low > self.high:
+            raise ValueError(f"uniform({self.low}, {self.high}): the low end is above the high end")
+
     def __str__(self) -> str:
         return f"uniform({self.low}, {self.high})"
 
@@ -220,8 +240,30 @@ class Geometric:
 
     p: float
 
+    def __post_init__(self) -> None:
+        if isinstance(self.p, bool) or not isinstance(self.p, (int, float)):
+            raise TypeError(f"geometric(p) takes a number, not {self.p!r}")
+        if not MIN_GEOMETRIC_P <= self.p <= 1.0:  # NaN fails too
+            raise ValueError(geometric_range_message(repr(self.p)))
+        object.__setattr__(self, "p", float(self.p))
+
     def __str__(self) -> str:
         return f"geometric({self.p!r})"
+
+
+def geometric_range_message(p: str) -> str:
+    """Why ``geometric(p)`` is refused, in words (shared by the value and the parser)."""
+    return (
+        f"geometric({p}): the chance of ending each step must be in 0 < p ≤ 1, and at least "
+        f"{MIN_GEOMETRIC_P:g} (a mean of at most {1 / MIN_GEOMETRIC_P:,.0f} steps)"
+    )
+
+
+def _check_steps(value: object, what: str) -> None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError(f"{what} is a whole number of steps, not {value!r}")
+    if not 0 <= value <= MAX_INTEGER:
+        raise ValueError(f"{what} must be between 0 and {MAX_INTEGER:,} steps, not {value}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -284,11 +326,18 @@ Generator: TypeAlias = Alternate | RandomChoice | Balanced | OtherThan | Duratio
 
 
 def substitute(pattern: Predicate, bindings: Mapping[str, str]) -> Predicate:
-    """The ground predicate a pattern stands for: ``PRESS($sample)`` → ``PRESS(switch1)``."""
-    argument = pattern.argument
-    if isinstance(argument, Predicate):
-        inner = substitute(argument, bindings)
-        return pattern if inner is argument else Predicate(pattern.name, inner)
-    if is_variable(argument):
-        return Predicate(pattern.name, str(bindings[argument[1:]]))
-    return pattern
+    """The ground predicate a pattern stands for: ``PRESS($sample)`` → ``PRESS(switch1)``.
+
+    A loop down the nesting and back up, not a recursion, so any depth is safe.
+    """
+    names: list[str] = []
+    inner = pattern
+    while isinstance(inner.argument, Predicate):
+        names.append(inner.name)
+        inner = inner.argument
+    if not is_variable(inner.argument):
+        return pattern
+    ground = Predicate(inner.name, str(bindings[inner.argument[1:]]))
+    for name in reversed(names):
+        ground = Predicate(name, ground)
+    return ground

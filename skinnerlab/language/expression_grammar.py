@@ -2,6 +2,11 @@
 
 Like the predictor parser, this one is LALR and transforms straight to values; its errors are
 :class:`~skinnerlab.errors.PredictorSyntaxError` worded for people, located at the fault.
+
+The same limits of :mod:`.limits` apply, checked before Lark sees the text: at most
+``MAX_TEXT_LENGTH`` (10,000) characters, ``MAX_NESTING`` (64) levels of brackets and ``not``;
+whole numbers up to ``MAX_INTEGER`` (2**63 - 1); ``geometric(p)`` needs
+``MIN_GEOMETRIC_P`` ≤ p ≤ 1 (see :mod:`skinnerlab.language.expression`).
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 
 from skinnerlab.errors import PredictorSyntaxError
 from skinnerlab.language.expression import (
+    MIN_GEOMETRIC_P,
     AllOf,
     Alternate,
     Always,
@@ -35,7 +41,9 @@ from skinnerlab.language.expression import (
     Reference,
     Uniform,
     VariableDuration,
+    geometric_range_message,
 )
+from skinnerlab.language.limits import check_integer, check_text
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.resources import grammar_path
 
@@ -98,17 +106,18 @@ class _ToValues(Transformer):
         return condition, True
 
     def fixed(self, token: Token) -> Fixed:
-        return Fixed(int(token.value))
+        return Fixed(_steps(token, "the number of steps"))
 
     def uniform(self, _keyword: Token, low: Token, high: Token) -> Uniform:
-        if int(low.value) > int(high.value):
+        low_steps, high_steps = _steps(low, "uniform()'s low end"), _steps(high, "uniform()'s high end")
+        if low_steps > high_steps:
             raise _TextFaultError(f"uniform({low}, {high}): the low end is above the high end", low)
-        return Uniform(int(low.value), int(high.value))
+        return Uniform(low_steps, high_steps)
 
     def geometric(self, _keyword: Token, p: Token) -> Geometric:
-        value = float(p.value)
-        if not 0.0 < value <= 1.0:
-            raise _TextFaultError(f"geometric({p}): the chance of ending each step must be in 0 < p ≤ 1", p)
+        value = float(p.value)  # a float of any length converts in linear time; 1e400 is inf
+        if not MIN_GEOMETRIC_P <= value <= 1.0:
+            raise _TextFaultError(geometric_range_message(_shown(p.value)), p)
         return Geometric(value)
 
     def variable_duration(self, token: Token) -> VariableDuration:
@@ -138,7 +147,22 @@ class _ToValues(Transformer):
         return OtherThan(variable.value[1:])
 
 
+def _steps(token: Token, what: str) -> int:
+    """A whole number of steps from an INT token, bounded by MAX_INTEGER (a located fault otherwise)."""
+    try:
+        return check_integer(token.value, what)
+    except ValueError as error:
+        raise _TextFaultError(str(error), token) from None
+
+
+def _shown(number: str) -> str:
+    """A number as quoted in a message: shortened if it is very long."""
+    return number if len(number) <= 24 else f"{number[:12]}...{number[-6:]}"
+
+
 _START = ("condition", "effect", "duration", "generator", "pattern")
+#: Words that nest what follows them, counted by the limit on nesting: ``not not $x`` is two deep.
+_NESTING_KEYWORDS = frozenset({"not"})
 
 
 @cache
@@ -251,6 +275,7 @@ def _reword(error: UnexpectedInput, text: str, start: str) -> PredictorSyntaxErr
 def _parse(text: str, start: str) -> Any:
     if not isinstance(text, str):
         raise PredictorSyntaxError(f"expected {_WHAT[start]} as text, found {type(text).__name__}", "", 1, 1)
+    check_text(text, f"the {start}", keywords=_NESTING_KEYWORDS)
     try:
         return _parser().parse(text, start=start)
     except _TextFaultError as fault:

@@ -4,6 +4,11 @@ The grammar is LALR (fast: tens of thousands of predictors a second) and transfo
 the immutable values of this package, without building a parse tree. Every parse error becomes a
 :class:`~skinnerlab.errors.PredictorSyntaxError` worded for people ("expected a term after '&'"),
 never lark's terminal names.
+
+Before Lark sees it, every text is checked against the limits of :mod:`.limits`: at most
+``MAX_TEXT_LENGTH`` (10,000) characters and ``MAX_NESTING`` (64) levels of brackets, so that any
+input costs linear time and memory. A predictor's identifier is a whole number up to
+``MAX_INTEGER`` (2**63 - 1).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 
 from skinnerlab.errors import PredictorSyntaxError, did_you_mean
 from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.language.limits import check_integer, check_text, position
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.predictor import Predictor
 from skinnerlab.language.term import TemporalTag, Term
@@ -51,7 +57,10 @@ class _ToValues(Transformer):
             raise _TextFaultError(
                 f"a predictor's identifier is a whole number, not '{text}'", number.line, number.column
             )
-        return int(text)
+        try:
+            return check_integer(text, "a predictor's identifier")
+        except ValueError as error:
+            raise _TextFaultError(str(error), number.line, number.column) from None
 
     def consequent(self, located, tag) -> Predicate:
         predicate, _line, _column = located
@@ -116,14 +125,13 @@ def _parser() -> Lark:
 def _parse(text: str, start: str) -> Any:
     if not isinstance(text, str):
         raise TypeError(f"expected the text of a {start}, not {type(text).__name__}")
+    check_text(text, f"the {start}")
     try:
         return _parser().parse(text, start=start)
     except _TextFaultError as fault:
         line, column = fault.line, fault.column
         if fault.colon_before is not None:
-            colon = text.rfind(":", 0, fault.colon_before)
-            line = text.count("\n", 0, colon) + 1
-            column = colon - text.rfind("\n", 0, colon)
+            line, column = position(text, text.rfind(":", 0, fault.colon_before))
         raise PredictorSyntaxError(fault.message, text, line, column) from None
     except UnexpectedInput as error:
         _reword(error, text, start)

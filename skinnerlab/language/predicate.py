@@ -53,6 +53,11 @@ class Predicate(Symbol):
 
     @property
     def innermost(self) -> str:
-        """The name at the bottom of a nested predicate: ``bar`` for ``CAN(PRESS(bar))``."""
+        """The name at the bottom of a nested predicate: ``bar`` for ``CAN(PRESS(bar))``.
+
+        A loop, not a recursion: a predicate built in Python may be nested deeper than the stack.
+        """
         argument = self.argument
-        return argument.innermost if isinstance(argument, Predicate) else argument
+        while isinstance(argument, Predicate):
+            argument = argument.argument
+        return argument

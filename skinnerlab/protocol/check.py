@@ -369,23 +369,34 @@ def _pattern_problems(pattern: Predicate, scope: _Scope, *, allow_actions: bool)
 
 
 def _check_condition(condition: Condition, scope: _Scope, loc: Loc) -> Iterator[Finding]:
+    """The findings in every part of ``condition``, in text order.
+
+    A walk with an explicit stack, not a recursion: a condition built in Python may be nested
+    deeper than the interpreter's stack (parsed ones are bounded by the language's ``MAX_NESTING``).
+    """
+    todo = [condition]
+    while todo:
+        part = todo.pop()
+        if isinstance(part, Not):
+            todo.append(part.operand)
+        elif isinstance(part, (AllOf, AnyOf)):
+            todo.extend(reversed(part.operands))
+        else:
+            yield from _check_atom(part, scope, loc)
+
+
+def _check_atom(condition: Condition, scope: _Scope, loc: Loc) -> Iterator[Finding]:
     if isinstance(condition, Holds):
         for problem in _pattern_problems(condition.pattern, scope, allow_actions=scope.actions_allowed):
             yield Finding(loc, f"in '{condition}': {problem}", fragment=str(condition))
     elif isinstance(condition, Equals):
         yield from _check_comparison(condition, scope, loc)
-    elif isinstance(condition, Flag):
-        if condition.variable not in BUILTIN_FLAGS:
-            yield Finding(
-                loc,
-                _unknown("true/false variable", "$" + condition.variable, ["$" + f for f in BUILTIN_FLAGS]),
-                fragment="$" + condition.variable,
-            )
-    elif isinstance(condition, Not):
-        yield from _check_condition(condition.operand, scope, loc)
-    elif isinstance(condition, (AllOf, AnyOf)):
-        for operand in condition.operands:
-            yield from _check_condition(operand, scope, loc)
+    elif isinstance(condition, Flag) and condition.variable not in BUILTIN_FLAGS:
+        yield Finding(
+            loc,
+            _unknown("true/false variable", "$" + condition.variable, ["$" + f for f in BUILTIN_FLAGS]),
+            fragment="$" + condition.variable,
+        )
 
 
 def _check_comparison(condition: Equals, scope: _Scope, loc: Loc) -> Iterator[Finding]:
