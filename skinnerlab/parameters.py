@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveInt, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from skinnerlab.language.fields import PredictorField
+from skinnerlab.language.fields import Count, NonNegativeCount, PredictorField
 
 __all__ = [
     "DEFAULT_PERSISTENCE",
@@ -29,7 +29,9 @@ Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 
 
 class _Parameters(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # NaN and infinities are refused in every float (a NaN passes no comparison, so it would slip
+    # through a range check into the learner's arithmetic); whole numbers are bounded Counts.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 #: Working-memory persistence in steps per predicate kind (§2.2: AT and GOTO 2, SEE and HEAR 6,
@@ -54,16 +56,14 @@ class Deletion(_Parameters):
     false_alarm_demerit: Probability = Field(
         0.3, description="Rule 1: after a false alarm, delete a predictor whose demerit is below this."
     )
-    displace_min_applications: PositiveInt = Field(
+    displace_min_applications: Count = Field(
         5, description="Rule 2: a predictor is displaced only after this many applications."
     )
     subset_merit_tolerance: Probability = Field(
         0.05, description="Rule 3: a strict-subset predictor whose merit is within this of ours replaces us."
     )
-    subset_min_applications: PositiveInt = Field(
-        10, description="Rule 3: both predictors need this many applications first."
-    )
-    cooldown: NonNegativeInt = Field(
+    subset_min_applications: Count = Field(10, description="Rule 3: both predictors need this many applications first.")
+    cooldown: NonNegativeCount = Field(
         300,
         description="Steps for which a conjunction whose predictor was displaced (rules 2 and 3) is not made "
         "a predictor of that reinforcer again (a reset lifts it; model-spec.md Amb-20: no churn).",
@@ -74,8 +74,8 @@ class Nonstationarity(_Parameters):
     """When a reinforcer's established predictors turn unreliable, reset its tables (§2.1.2, §3.1)."""
 
     enabled: bool = True
-    window: PositiveInt = Field(10, description="Recent applications compared with the long-run record.")
-    established_applications: PositiveInt = Field(
+    window: Count = Field(10, description="Recent applications compared with the long-run record.")
+    established_applications: Count = Field(
         10, description="A predictor is established after this many applications..."
     )
     established_merit: Probability = Field(0.7, description="...and with at least this merit.")
@@ -84,7 +84,7 @@ class Nonstationarity(_Parameters):
         description="Reset every predictor's success counts ('all'), or spare those still right "
         "in their recent window ('failing').",
     )
-    max_resets: PositiveInt | None = Field(
+    max_resets: Count | None = Field(
         1,
         description="Resets allowed per reinforcer; none = no limit. One: the contingencies of a staged "
         "protocol change once per reinforcer, and later failures are mostly the subject's own errors.",
@@ -100,12 +100,12 @@ class SkinnerbotParameters(_Parameters):
     """The learning model of Touretzky & Saksida (1997), §2.2-§2.6."""
 
     kind: Literal["skinnerbot"] = "skinnerbot"
-    persistence: dict[str, NonNegativeInt] = Field(
+    persistence: dict[str, NonNegativeCount] = Field(
         default_factory=lambda: dict(DEFAULT_PERSISTENCE),
         description="Working-memory persistence in steps per predicate kind (§2.2); "
         "kinds not given keep the paper's values.",
     )
-    default_persistence: NonNegativeInt = Field(6, description="Persistence of predicate kinds not listed.")
+    default_persistence: NonNegativeCount = Field(6, description="Persistence of predicate kinds not listed.")
     exploration: Probability = Field(
         0.1, description="Chance of a random available action even when a predictor applies (§2.5)."
     )
@@ -121,7 +121,7 @@ class SkinnerbotParameters(_Parameters):
     best_sd: Annotated[float, Field(ge=0.0)] = Field(
         1.0, description="'Best' conjunctions lie this many standard deviations above the mean (§2.3)."
     )
-    picks_on_tie: PositiveInt = Field(
+    picks_on_tie: Count = Field(
         1,
         description="Candidates made predictors on a tie. §2.6 says two; one brings the predictors created "
         "per DMTS run near the paper's 'about 300' (measured: median 446 instead of 794) and learns as well.",
@@ -179,15 +179,15 @@ class PredictorsParameters(_Parameters):
 
     kind: Literal["predictors"] = "predictors"
     predictors: list[PredictorField] = Field(default_factory=list, description="Predictors in the paper's notation.")
-    levels: dict[str, NonNegativeInt] = Field(
+    levels: dict[str, NonNegativeCount] = Field(
         default_factory=dict,
         description="Each goal's level in the chain (0 = primary), e.g. {'SEE(light)': 4}; "
         "by default derived from the predictors (A20).",
     )
     exploration: Probability = 0.0
     lookahead: Annotated[int, Field(ge=0, le=3)] = 2
-    persistence: dict[str, NonNegativeInt] = Field(default_factory=lambda: dict(DEFAULT_PERSISTENCE))
-    default_persistence: NonNegativeInt = 6
+    persistence: dict[str, NonNegativeCount] = Field(default_factory=lambda: dict(DEFAULT_PERSISTENCE))
+    default_persistence: NonNegativeCount = 6
 
     @field_validator("persistence", mode="after")
     @classmethod

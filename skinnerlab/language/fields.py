@@ -4,6 +4,10 @@ Each type accepts the text form (as written in a YAML protocol), parses it, seri
 canonical text and appears in the JSON Schema as a string. A parse error becomes a pydantic error
 of type ``predictor_syntax`` whose context carries the ``line`` and ``column`` *inside the text*,
 so the protocol loader can point at the fault within the YAML scalar.
+
+:data:`Count` and :data:`NonNegativeCount` are the whole numbers a protocol or a subject's
+parameters hold (steps, trials, windows, seeds), bounded by the language's ``MAX_INTEGER``
+(2**63 - 1) like the numbers inside expressions.
 """
 
 from __future__ import annotations
@@ -11,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Annotated, Any
 
-from pydantic import PlainSerializer, PlainValidator, WithJsonSchema
+from pydantic import Field, PlainSerializer, PlainValidator, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
 from skinnerlab.errors import PredictorSyntaxError
@@ -24,20 +28,28 @@ from skinnerlab.language.expression_grammar import (
     parse_pattern,
 )
 from skinnerlab.language.grammar import parse_predicate, parse_predictor
+from skinnerlab.language.limits import MAX_INTEGER
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.predictor import Predictor
 
 __all__ = [
     "ConditionField",
+    "Count",
     "DurationField",
     "EffectField",
     "GeneratorField",
+    "NonNegativeCount",
     "PatternField",
     "PredicateField",
     "PredictorField",
 ]
 
 SYNTAX_ERROR_TYPE = "predictor_syntax"
+
+#: A whole number from 1 to MAX_INTEGER: a count of steps, trials or occurrences.
+Count = Annotated[int, Field(gt=0, le=MAX_INTEGER)]
+#: A whole number from 0 to MAX_INTEGER: a delay, a persistence, a seed.
+NonNegativeCount = Annotated[int, Field(ge=0, le=MAX_INTEGER)]
 
 
 def _parsed_by(parse: Callable[[str], Any], what: str, numbers: bool = False) -> PlainValidator:

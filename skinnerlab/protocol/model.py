@@ -14,6 +14,18 @@ arrive at ``t+2`` (Figure 5, steps 2988-2990).
 
 The models are strict (unknown keys are errors) and immutable; expressions are parsed on load
 (see :mod:`skinnerlab.language.expression`).
+
+Limits, so that no protocol can hang or crash a run (all refused with a located error on load):
+
+- every expression, predicate and predictor is at most 10,000 characters long and nested at most 64
+  deep, counting brackets and ``not`` (``MAX_TEXT_LENGTH``, ``MAX_NESTING`` in
+  :mod:`skinnerlab.language.limits`);
+- every whole number (steps, trials, windows, counts, a seed, a predictor's identifier) is at most
+  2**63 - 1 (``MAX_INTEGER``); durations are 0 or more steps;
+- ``geometric(p)`` needs 1e-9 ≤ p ≤ 1 (``MIN_GEOMETRIC_P``: a mean of at most a billion steps), and
+  ``uniform(a, b)`` needs a ≤ b; a drawn duration never exceeds ``MAX_DRAWN_STEPS`` (2**63 - 1);
+- a number with a fraction (a probability, a ratio, a subject's parameter) must be finite: NaN and
+  infinities are refused, in the file and in ``--set`` overrides alike.
 """
 
 from __future__ import annotations
@@ -24,8 +36,6 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
-    NonNegativeInt,
-    PositiveInt,
     StringConstraints,
     field_validator,
 )
@@ -33,9 +43,11 @@ from pydantic import (
 from skinnerlab.language.expression import Condition, Fixed
 from skinnerlab.language.fields import (
     ConditionField,
+    Count,
     DurationField,
     EffectField,
     GeneratorField,
+    NonNegativeCount,
     PatternField,
 )
 from skinnerlab.language.predicate import Predicate
@@ -78,7 +90,9 @@ Outcome = Literal["correct", "incorrect", "omission"]
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    # NaN and infinities are refused in every float: a NaN passes no comparison, so a range check
+    # alone would let it through to the trainer's arithmetic.
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False)
 
 
 def _unique(values: list[str], what: str) -> list[str]:
@@ -96,7 +110,7 @@ def _unique(values: list[str], what: str) -> list[str]:
 class Reversion(_Model):
     """A device that returns to a state by itself: the pump runs for one step, then stops."""
 
-    after: PositiveInt = Field(description="Steps the device stays in another state before reverting.")
+    after: Count = Field(description="Steps the device stays in another state before reverting.")
     to: Name = Field(description="The state it reverts to.")
 
 
@@ -130,9 +144,9 @@ class Reinforcer(_Model):
 
     primary: bool = Field(True, description="An innate reinforcer (water, food, a trainer's reward), §1.2.")
     when: ConditionField = Field(description="The box state that delivers it, e.g. 'pump = running'.")
-    delay: NonNegativeInt = Field(1, description="Steps from 'when' holding to availability.")
+    delay: NonNegativeCount = Field(1, description="Steps from 'when' holding to availability.")
     at: Name | None = Field(None, description="Where it is collected (a location), if anywhere in particular.")
-    available_for: PositiveInt = Field(1, description="Steps it stays available if not collected.")
+    available_for: Count = Field(1, description="Steps it stays available if not collected.")
 
 
 class Box(_Model):
@@ -193,7 +207,7 @@ class Transition(_Consequence):
     """What happens when an event of a phase occurs: effects, an outcome, the next phase."""
 
     guard: ConditionField | None = Field(None, alias="if", description="Only when this condition holds.")
-    times: PositiveInt = Field(1, description="Fire on this occurrence of the event within the phase (N pokes).")
+    times: Count = Field(1, description="Fire on this occurrence of the event within the phase (N pokes).")
 
 
 class ConditionalTransition(_Consequence):
@@ -244,7 +258,7 @@ class Trial(_Model):
     phases: Annotated[dict[Name, Phase], Field(min_length=1)]
     start: Name | None = Field(None, description="The first phase, if not the first listed.")
     at_end: list[EffectField] = Field(default_factory=list, description="Effects applied whenever the trial ends.")
-    max_steps: PositiveInt | None = Field(None, description="End the trial as an omission after this many steps.")
+    max_steps: Count | None = Field(None, description="End the trial as an omission after this many steps.")
     inter_trial: DurationField = Field(Fixed(0), description="Steps between the end of a trial and the next.")
 
     @property
@@ -260,7 +274,7 @@ class Criterion(_Model):
     """End the stage once accuracy over the last ``window`` trials reaches ``accuracy``."""
 
     accuracy: Probability = Field(description="Fraction correct of correct + incorrect trials.")
-    window: PositiveInt = Field(description="Over how many of the most recent trials.")
+    window: Count = Field(description="Over how many of the most recent trials.")
 
 
 class Regression(_Model):
@@ -268,7 +282,7 @@ class Regression(_Model):
 
     to: Name = Field(description="The earlier stage to go back to.")
     accuracy_below: Probability
-    window: PositiveInt = Field(description="Judged over this many recent trials, once that many have run.")
+    window: Count = Field(description="Judged over this many recent trials, once that many have run.")
 
 
 class Correction(_Model):
@@ -281,11 +295,9 @@ class Correction(_Model):
     """
 
     variable: Name = Field(description="The trial variable that holds the correct choice, e.g. sample.")
-    window: PositiveInt = 10
+    window: Count = 10
     bias_ratio: Annotated[float, Field(gt=1.0)] = 2.0
-    min_choices: PositiveInt = Field(
-        3, description="Choices of one value, with none of the other, that count as a bias."
-    )
+    min_choices: Count = Field(3, description="Choices of one value, with none of the other, that count as a bias.")
     sample: Literal["under-chosen", "scheduled"] = "under-chosen"
 
 
@@ -309,8 +321,8 @@ class Stage(_Model):
 
     name: Name
     description: str = ""
-    trials: PositiveInt | None = Field(None, description="Trials in the stage, or the cap with a criterion.")
-    steps: PositiveInt | None = Field(None, description="Steps in the stage, or the cap (a free-operant session).")
+    trials: Count | None = Field(None, description="Trials in the stage, or the cap with a criterion.")
+    steps: Count | None = Field(None, description="Steps in the stage, or the cap (a free-operant session).")
     criterion: Criterion | None = None
     regress: Regression | None = None
     trial: Trial | None = Field(None, description="The trial structure; none for a free-operant stage.")
@@ -327,10 +339,8 @@ class Protocol(_Model):
     description: str = ""
     references: list[str] = Field(default_factory=list)
     tags: list[str] = Field(default_factory=list)
-    seed: NonNegativeInt = Field(0, description="The default seed; --seed overrides it.")
-    max_steps: PositiveInt | None = Field(
-        200_000, description="End the run after this many steps, whatever the stages say."
-    )
+    seed: NonNegativeCount = Field(0, description="The default seed; --seed overrides it.")
+    max_steps: Count | None = Field(200_000, description="End the run after this many steps, whatever the stages say.")
     subject: SubjectParameters = Field(default_factory=SkinnerbotParameters)
     box: Box
     stages: Annotated[list[Stage], Field(min_length=1)]
