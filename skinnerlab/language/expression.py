@@ -155,8 +155,12 @@ class Not:
     operand: Condition
 
     def __str__(self) -> str:
-        inner = str(self.operand)
-        return f"not ({inner})" if isinstance(self.operand, (AllOf, AnyOf)) else f"not {inner}"
+        # A chain of 'not's is printed in a loop, so a condition built in Python prints at any depth.
+        nots, operand = 1, self.operand
+        while isinstance(operand, Not):
+            nots, operand = nots + 1, operand.operand
+        inner = f"({operand})" if isinstance(operand, (AllOf, AnyOf)) else str(operand)
+        return "not " * nots + inner
 
 
 @dataclass(frozen=True, slots=True)

@@ -2,7 +2,8 @@
 
 ``RECEIVE(water) ← HEAR(pump) & GOTO(dispenser)`` says: when the antecedent conjunction holds
 at ``t``, the consequent is expected at ``t+1``. A predictor may carry the reward rate it was
-printed with (``[0.154]``, §2.3) and the identifier the learner gave it (``293:``, Figure 6).
+printed with (``[0.154]``, §2.3) and the identifier the learner gave it (``293:``, Figure 6):
+a whole number from 0 to ``MAX_INTEGER`` (2**63 - 1, :mod:`.limits`).
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.language.limits import MAX_INTEGER
 from skinnerlab.language.predicate import Predicate
 
 __all__ = ["ARROW", "ASCII_ARROW", "Predictor"]
@@ -38,8 +40,9 @@ class Predictor:
             object.__setattr__(self, "reward_rate", float(self.reward_rate))
         if self.reward_rate is not None and not 0.0 <= self.reward_rate <= 1.0:
             raise ValueError(f"reward rate {self.reward_rate} is outside 0..1")
-        if self.identifier is not None and self.identifier < 0:
-            raise ValueError(f"predictor identifier {self.identifier} is negative")
+        if self.identifier is not None and not 0 <= self.identifier <= MAX_INTEGER:
+            what = "negative" if self.identifier < 0 else f"above the limit of {MAX_INTEGER:,}"
+            raise ValueError(f"predictor identifier {self.identifier} is {what}")
 
     def text(self, *, ascii: bool = False) -> str:
         """The canonical text; ``ascii=True`` prints the arrow as ``<-``."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
-from skinnerlab.errors import did_you_mean
+from skinnerlab.errors import PredictorSyntaxError, did_you_mean
 from skinnerlab.language.expression import (
     AllOf,
     Alternate,
@@ -33,6 +33,7 @@ from skinnerlab.language.expression import (
     is_variable,
     substitute,
 )
+from skinnerlab.language.grammar import parse_predicate
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.parameters import PredictorsParameters, ScriptParameters
 from skinnerlab.protocol.model import END, GOTO, LOCATION, Box, Phase, Protocol, Stage, Trial
@@ -480,9 +481,6 @@ def _check_subject(protocol: Protocol) -> Iterator[Finding]:
     subject, box = protocol.subject, protocol.box
     actions = box.action_predicates()
     if isinstance(subject, ScriptParameters):
-        from skinnerlab.errors import PredictorSyntaxError
-        from skinnerlab.language.grammar import parse_predicate
-
         for i, text in enumerate(subject.actions):
             try:
                 action = parse_predicate(text)
@@ -493,6 +491,14 @@ def _check_subject(protocol: Protocol) -> Iterator[Finding]:
                 yield Finding(("subject", "actions", i), _unknown("action", text, map(str, actions)))
     elif isinstance(subject, PredictorsParameters):
         vocabulary = {*box.percept_predicates(), *actions, *internal_predicates(box)}
+        for text in subject.levels:  # parsed only when the subject is built: check them here
+            try:
+                goal = parse_predicate(text)
+            except PredictorSyntaxError as error:
+                yield Finding(("subject", "levels", text), f"'{text}': {error.message}", True)
+                continue
+            if goal not in vocabulary:
+                yield Finding(("subject", "levels", text), _unknown("predicate", text, map(str, vocabulary)), True)
         for i, predictor in enumerate(subject.predictors):
             for predicate in (predictor.consequent, *(term.predicate for term in predictor.antecedent)):
                 if predicate not in vocabulary:

@@ -109,7 +109,7 @@ def _apply(data: dict[str, Any], override: Override) -> list[Problem]:
 
 
 def _list_index(items: list[Any], part: str) -> int | None:
-    if part.isdigit():
+    if part.isascii() and part.isdigit() and len(part) < 19:  # a list index; no 5,000-digit int()
         return int(part) if int(part) < len(items) else None
     for index, item in enumerate(items):
         if isinstance(item, dict) and item.get("name") == part:
