@@ -228,7 +228,19 @@ def _expected(words: set[str]) -> str:
     order = list(_WORDS)
     ranked = sorted(words, key=lambda name: order.index(name) if name in order else len(order))
     phrases = [_WORDS.get(name, name) for name in ranked]
+    if not phrases:
+        return "nothing more here"
     return phrases[0] if len(phrases) == 1 else ", ".join(phrases[:-1]) + " or " + phrases[-1]
+
+
+def _accepted_after(prefix: str, start: str) -> set[str]:
+    """What the parser would accept after ``prefix`` (lark's own sets are empty after a reduction)."""
+    try:
+        interactive = _parser().parse_interactive(prefix, start=start)
+        interactive.exhaust_lexer()
+        return set(interactive.accepts())
+    except (UnexpectedInput, _TextFaultError):
+        return set()
 
 
 def _last_token_type(prefix: str) -> str | None:
@@ -247,15 +259,11 @@ def _reword(error: UnexpectedInput, text: str, start: str) -> PredictorSyntaxErr
         expected = set(error.accepts or error.expected)
         found = "the end of the text" if error.token.type == "$END" else f"'{error.token.value}'"
         position = len(text) if error.token.type == "$END" else error.token.start_pos
+        expected = expected or _accepted_after(text[:position], start)
     else:
         found = f"the character '{error.char}'"
         position = error.pos_in_stream
-        try:
-            interactive = _parser().parse_interactive(text[:position], start=start)
-            interactive.exhaust_lexer()
-            expected = set(interactive.accepts())
-        except (UnexpectedInput, _TextFaultError):
-            expected = set()
+        expected = _accepted_after(text[:position], start)
     previous = _last_token_type(text[:position])
     if previous is None:
         message = f"expected {_WHAT[start]}, found {found}"

@@ -231,7 +231,7 @@ def test_durations_built_in_python_are_held_to_the_same_limits(build: Callable[[
 
 # --- the property: any text within the limits parses or raises PredictorSyntaxError -------------
 
-ALPHABET = "CANPRESbar$x_-01239 ().,:&|<-←[]#*=!ntoifuslegm\n\t"
+ALPHABET = "CANPRESbar$x_-01239 ().,:&|<-←[]#*=!ntoifuslegm\n\t\r\x0c\u2028é٣²"
 fragments = st.sampled_from(
     ["not ", "CAN(", "PRESS(", "(", ")", " & ", " | ", "$x", "bar", ":past", "<-", "[0.5]", "9" * 25, "uniform("]
 )
@@ -259,3 +259,13 @@ def test_any_text_parses_or_raises_a_located_syntax_error(text: str, parse: Call
 def test_nesting_just_past_the_limit_raises_at_the_right_column(depth: int, parse: Callable[[str], Any]) -> None:
     error = raised(parse, nested(depth))
     assert error.column == 4 * (MAX_NESTING + 1)
+
+
+@pytest.mark.parametrize(
+    ("text", "column"), [("$A)", 3), ("a = b)", 6), ("always)", 7), ("PRESS(x))", 9), ("not $c)", 7)]
+)
+def test_a_stray_closing_bracket_in_a_condition_is_worded(text: str, column: int) -> None:
+    # Found by the property above: lark gives no expected tokens here, and the message crashed (IndexError).
+    error = raised(parse_condition, text)
+    assert (error.line, error.column) == (1, column)
+    assert error.message == "expected '&', '|' or the end of the text, found ')'" or "'='" in error.message
