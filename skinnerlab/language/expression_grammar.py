@@ -43,7 +43,7 @@ from skinnerlab.language.expression import (
     VariableDuration,
     geometric_range_message,
 )
-from skinnerlab.language.limits import check_integer, check_text
+from skinnerlab.language.limits import check_integer, check_text, shown_number
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.resources import grammar_path
 
@@ -117,7 +117,7 @@ class _ToValues(Transformer):
     def geometric(self, _keyword: Token, p: Token) -> Geometric:
         value = float(p.value)  # a float of any length converts in linear time; 1e400 is inf
         if not MIN_GEOMETRIC_P <= value <= 1.0:
-            raise _TextFaultError(geometric_range_message(_shown(p.value)), p)
+            raise _TextFaultError(geometric_range_message(shown_number(p.value)), p)
         return Geometric(value)
 
     def variable_duration(self, token: Token) -> VariableDuration:
@@ -153,11 +153,6 @@ def _steps(token: Token, what: str) -> int:
         return check_integer(token.value, what)
     except ValueError as error:
         raise _TextFaultError(str(error), token) from None
-
-
-def _shown(number: str) -> str:
-    """A number as quoted in a message: shortened if it is very long."""
-    return number if len(number) <= 24 else f"{number[:12]}...{number[-6:]}"
 
 
 _START = ("condition", "effect", "duration", "generator", "pattern")

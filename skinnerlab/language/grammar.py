@@ -21,7 +21,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 
 from skinnerlab.errors import PredictorSyntaxError, did_you_mean
 from skinnerlab.language.conjunction import Conjunction
-from skinnerlab.language.limits import check_integer, check_text, position
+from skinnerlab.language.limits import check_integer, check_text, position, shown_number
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.predictor import Predictor
 from skinnerlab.language.term import TemporalTag, Term
@@ -106,7 +106,9 @@ class _ToValues(Transformer):
     def rate(self, number: Token) -> float:
         value = float(number.value)
         if not 0.0 <= value <= 1.0:
-            raise _TextFaultError(f"reward rate {number.value} is outside 0..1", number.line, number.column)
+            raise _TextFaultError(
+                f"reward rate {shown_number(number.value)} is outside 0..1", number.line, number.column
+            )
         return value
 
 

@@ -25,6 +25,7 @@ __all__ = [
     "check_integer",
     "check_text",
     "position",
+    "shown_number",
 ]
 
 #: The most characters a single predictor, predicate or protocol expression may have.
@@ -99,6 +100,11 @@ def check_text(text: str, what: str, *, keywords: frozenset[str] = frozenset()) 
             )
 
 
+def shown_number(number: str) -> str:
+    """A number as a message quotes it: shortened, with its length, if it is very long."""
+    return number if len(number) <= 24 else f"{number[:10]}...{number[-6:]} ({len(number):,} digits)"
+
+
 def check_integer(digits: str, what: str) -> int:
     """The value of the decimal ``digits``, or ValueError naming ``what`` if it passes :data:`MAX_INTEGER`.
 
@@ -106,6 +112,5 @@ def check_integer(digits: str, what: str) -> int:
     """
     significant = digits.lstrip("0")
     if len(significant) > len(str(MAX_INTEGER)) or (significant and int(significant) > MAX_INTEGER):
-        shown = digits if len(digits) <= 24 else f"{digits[:10]}...{digits[-6:]} ({len(digits):,} digits)"
-        raise ValueError(f"{what} {shown} is too large; at most {MAX_INTEGER:,} is allowed")
+        raise ValueError(f"{what} {shown_number(digits)} is too large; at most {MAX_INTEGER:,} is allowed")
     return int(digits)

@@ -193,7 +193,7 @@ def test_huge_step_counts_are_worded_syntax_errors(text: str, column: int) -> No
 @pytest.mark.parametrize("rate", ["1e400", "-1e400", "1" * 400, "0." + "0" * 5000 + "1e5002"])
 def test_rates_that_overflow_are_out_of_range(rate: str) -> None:
     error = raised(parse_predictor, f"HEAR(pump) <- PRESS(bar) [{rate}]")
-    assert "outside 0..1" in error.message
+    assert "outside 0..1" in error.message and len(error.message) < 120
 
 
 # --- item 8 (the values): a duration's domain is checked when it is built -----------------------
