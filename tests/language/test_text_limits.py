@@ -269,3 +269,22 @@ def test_a_stray_closing_bracket_in_a_condition_is_worded(text: str, column: int
     error = raised(parse_condition, text)
     assert (error.line, error.column) == (1, column)
     assert error.message == "expected '&', '|' or the end of the text, found ')'" or "'='" in error.message
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("9" * 5_000 + ": HEAR(pump) <- PRESS(bar)", "argument 1:1:1: a predictor's identifier 9999999999..."),
+        ("HEAR(pump) <- " + nested(1_000), "argument 1:1:274: the predictor is nested more than 64 deep"),
+        ("HEAR(pump) <- PRESS(bar)" + " " * 1_000_000, "argument 1:1:10001: the predictor is 1,000,024 characters"),
+    ],
+)
+def test_predictor_fmt_reports_hostile_predictors_without_a_traceback(text: str, message: str) -> None:
+    from typer.testing import CliRunner
+
+    from skinnerlab.cli import app
+
+    result = CliRunner().invoke(app, ["predictor", "fmt", text])
+    assert result.exit_code == 1 and isinstance(result.exception, SystemExit), result.exception
+    assert result.stderr.startswith(message), result.stderr[:300]
+    assert len(result.stderr) < 500
