@@ -21,6 +21,7 @@ from skinnerlab.parameters import SubjectParameters
 from skinnerlab.protocol.check import Finding, check_protocol
 from skinnerlab.protocol.model import Protocol
 from skinnerlab.protocol.source import YamlDocument, load_yaml, scalar_position, validation_problems
+from skinnerlab.protocol.textfile import read_text_file
 
 __all__ = ["LoadedProtocol", "Override", "load_protocol", "parse_override", "read_protocol"]
 
@@ -203,16 +204,11 @@ def _dotted(loc: Sequence[str | int]) -> str:
 
 
 def load_protocol(path: str | Path, overrides: Iterable[Override | str] = ()) -> LoadedProtocol:
-    """Read, validate and check the protocol file at ``path``; raises ProtocolError."""
+    """Read, validate and check the protocol file at ``path``; raises ProtocolError.
+
+    The file must be a regular file of at most ``MAX_FILE_BYTES`` (5 MiB) of UTF-8 text; see
+    :mod:`skinnerlab.protocol.textfile`.
+    """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ProtocolError([Problem(str(path), 0, 0, "no such file")]) from None
-    except IsADirectoryError:
-        raise ProtocolError([Problem(str(path), 0, 0, "is a directory, not a protocol file")]) from None
-    except UnicodeDecodeError as error:
-        raise ProtocolError([Problem(str(path), 0, 0, f"is not UTF-8 text ({error.reason})")]) from None
-    except OSError as error:
-        raise ProtocolError([Problem(str(path), 0, 0, f"cannot be read: {error.strerror}")]) from None
+    text = read_text_file(path)
     return read_protocol(text, str(path), overrides)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import re
 import types
+import unicodedata
 from collections import defaultdict
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -24,6 +25,7 @@ from yaml.reader import ReaderError
 from yaml.scanner import Scanner
 
 from skinnerlab.errors import Problem, ProtocolError, did_you_mean
+from skinnerlab.protocol.textfile import LINE_BREAK, MAX_FILE_BYTES, text_position
 
 __all__ = [
     "YamlDocument",
@@ -37,11 +39,22 @@ M = TypeVar("M", bound=pydantic.BaseModel)
 
 Loc = Sequence[str | int]
 
+#: The most nodes (scalars, lists and mappings) a document may have once its aliases are expanded:
+#: an alias counts as many nodes as the node it names, at every use. The largest shipped protocol
+#: has about a thousand; this bounds the time and memory that validating a file can take.
+MAX_NODES = 100_000
+#: The deepest nesting of lists and mappings in a document (a protocol needs about ten).
+MAX_DEPTH = 100
+
 _MAX_LISTED_KEYS = 12
 _TAG_PREFIX = "tag:yaml.org,2002:"
 _MAPPING_ERRORS = frozenset({"model_type", "dict_type", "model_attributes_type", "mapping_type"})
 _MISSING_ERRORS = frozenset({"missing", "missing_argument", "missing_keyword_only_argument"})
 _QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
+#: Characters that show as nothing (zero-width spaces and joiners, a byte-order mark inside the text).
+_INVISIBLE = frozenset("\u200b\u200c\u200d\u2060\ufeff\u180e")
+#: A line's indentation, with the '- ' and '? ' indicators that indent what follows them.
+_INDENT = re.compile(r"[ \t]*(?:[-?][ \t]+)*")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -49,11 +62,62 @@ _QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
 # --------------------------------------------------------------------------------------------------
 
 
+class _LimitError(yaml.composer.ComposerError):
+    """A document past one of the loader's limits (its size with aliases expanded, or its depth)."""
+
+
 class _CoreSchemaLoader(yaml.SafeLoader):
-    """A safe loader whose implicit types are those of the YAML 1.2 core schema, not YAML 1.1's."""
+    """A safe loader whose implicit types are those of the YAML 1.2 core schema, not YAML 1.1's.
+
+    It also counts the nodes of the document as aliases expand it (an alias counts as many nodes
+    as the node it names, at every use) and the nesting depth, and stops at :data:`MAX_NODES` and
+    :data:`MAX_DEPTH`, before anything is constructed: neither an alias bomb nor a merge-key bomb
+    (``<<: [*a, *a]``, nested) nor ``[[[[...`` can take more than a moment or much memory.
+    """
 
     yaml_implicit_resolvers: dict[str | None, list[tuple[str, re.Pattern[str]]]] = {}  # noqa: RUF012
     yaml_constructors: dict[str | None, Any] = {}  # noqa: RUF012
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._expanded = 0  # nodes so far, aliases expanded
+        self._depth = 0  # collections open around the node being composed
+        self._sizes: dict[int, int] = {}  # id(node) -> its size with aliases expanded, once complete
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            node = super().compose_node(parent, index)
+            size = self._sizes.get(id(node))
+            if size is None:  # the anchored collection is still open: the alias is inside it
+                raise _LimitError(
+                    None, None, f"the alias '*{event.anchor}' is inside the very node it names", event.start_mark
+                )
+            self._count(size, event, f"the alias '*{event.anchor}' ({size:,} nodes)")
+            return node
+        if isinstance(event, yaml.CollectionStartEvent) and self._depth >= MAX_DEPTH:
+            message = f"nested too deeply: more than {MAX_DEPTH} lists and mappings inside each other (MAX_DEPTH)"
+            raise _LimitError(None, None, message, event.start_mark)
+        self._count(1, event, "this node")
+        before = self._expanded
+        self._depth += 1
+        try:
+            node = super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+        self._sizes[id(node)] = self._expanded - before + 1
+        return node
+
+    def _count(self, nodes: int, event: yaml.Event, what: str) -> None:
+        self._expanded += nodes
+        if self._expanded > MAX_NODES:
+            raise _LimitError(
+                None,
+                None,
+                f"the document is too large: with {what} it has more than {MAX_NODES:,} values, lists and "
+                "mappings, aliases counted at every use (MAX_NODES)",
+                event.start_mark,
+            )
 
 
 _RESOLVERS: list[tuple[str, str, str]] = [
@@ -233,6 +297,12 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
     Raises :class:`ProtocolError` for a syntax error, duplicate keys, an empty file or a top
     level that is not a mapping; never a YAML exception.
     """
+    if len(text) > MAX_FILE_BYTES or len(text.encode("utf-8", "surrogatepass")) > MAX_FILE_BYTES:
+        message = f"the text is larger than {MAX_FILE_BYTES // 2**20} MiB, the limit for a protocol (MAX_FILE_BYTES)"
+        raise ProtocolError([Problem(filename, 0, 0, message)])
+    indentation = _look_alike_indentation(text, filename)
+    if indentation:
+        raise ProtocolError(indentation)
     loader: _CoreSchemaLoader | None = None
     try:
         loader = _CoreSchemaLoader(text)
@@ -247,14 +317,14 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
             raise ProtocolError(
                 [Problem(filename, line, column, f"expected a mapping of keys at the top level, found {found}")]
             )
-        duplicates = sorted(_duplicate_keys(loader, root, filename), key=lambda p: (p.line, p.column))
-        if duplicates:
-            raise ProtocolError(duplicates)
+        faults = [*_duplicate_keys(loader, root, filename), *_look_alike_separators(root, filename)]
+        if faults:
+            raise ProtocolError(sorted(faults, key=lambda p: (p.line, p.column)))
         data = loader.construct_document(root)
     except yaml.MarkedYAMLError as error:
         raise ProtocolError([_syntax_problem(error, filename)]) from None
     except ReaderError as error:
-        line, column = _offset_position(text, error.position)
+        line, column = text_position(text, error.position)
         character = f"#x{error.character:04x}" if isinstance(error.character, int) else repr(error.character)
         raise ProtocolError(
             [Problem(filename, line, column, f"the character {character} is not allowed in a YAML file")]
@@ -300,10 +370,75 @@ def _duplicate_keys(loader: _CoreSchemaLoader, root: yaml.Node, filename: str) -
                     first[identity] = key
 
 
-def _offset_position(text: str, offset: int) -> tuple[int, int]:
-    before = text[:offset]
-    line = before.count("\n") + 1
-    return line, offset - (before.rfind("\n") + 1) + 1
+def _look_alike(character: str) -> bool:
+    """True for a character that looks like a space, or like nothing, but is not one to YAML."""
+    return character in _INVISIBLE or (unicodedata.category(character) == "Zs" and character != " ")
+
+
+def _character_name(character: str) -> str:
+    """``a no-break space (U+00A0)``: the character's Unicode name and code, with an article."""
+    name = unicodedata.name(character, "invisible character").lower()
+    return f"{'an' if name[0] in 'aeiou' else 'a'} {name} (U+{ord(character):04X})"
+
+
+def _look_alike_indentation(text: str, filename: str) -> list[Problem]:
+    """A problem at the first look-alike of a space (no-break, zero-width, ideographic...) that
+    indents a line, or follows a list item's '- ': YAML would read it as text, and report the
+    fault a line later as a mystery."""
+    problems = []
+    for number, line in enumerate(LINE_BREAK.split(text.removeprefix("\ufeff")), start=1):
+        match = _INDENT.match(line)
+        if match and match.end() < len(line) and _look_alike(line[match.end()]):
+            character = _character_name(line[match.end()])
+            message = f"{character} in the indentation: YAML indents with ordinary spaces only; replace it"
+            problems.append(Problem(filename, number, match.end() + 1, message))
+    return problems
+
+
+def _look_alike_separators(root: yaml.Node, filename: str) -> Iterator[Problem]:
+    """A problem at each look-alike of a space where YAML needs a real one, in plain (unquoted)
+    scalars: anywhere in a key (a key is a name), and after a ':' or a leading '-' in a value
+    (``color:\u00a0red`` is one string to YAML, not a key and its value)."""
+    seen: set[int] = set()
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+            scalars = [(item, False) for item in node.value]
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(value for _key, value in node.value)
+            scalars = [pair for key, value in node.value for pair in ((key, True), (value, False))]
+        else:
+            continue
+        for scalar, is_key in scalars:
+            if isinstance(scalar, yaml.ScalarNode) and scalar.style is None and id(scalar) not in seen:
+                seen.add(id(scalar))
+                problem = _look_alike_in(scalar, is_key, filename)
+                if problem is not None:
+                    yield problem
+
+
+def _look_alike_in(node: yaml.ScalarNode, is_key: bool, filename: str) -> Problem | None:
+    """The problem of a look-alike space in a plain scalar (see :func:`_look_alike_separators`)."""
+    value: str = node.value
+    for offset, character in enumerate(value):
+        if not _look_alike(character):
+            continue
+        after = value[offset - 1] if offset else ""
+        if after == ":" or (after == "-" and offset == 1):
+            message = f"{_character_name(character)} after '{after}': YAML needs an ordinary space there"
+        elif is_key:
+            message = f"{_character_name(character)} in the key {value!r}: replace it with a space, or delete it"
+        else:
+            continue
+        before = value[:offset]
+        line, column = scalar_position(node, before.count("\n") + 1, offset - before.rfind("\n"))
+        return Problem(filename, line, column, message)
+    return None
 
 
 def _token(found: str) -> str:
@@ -324,6 +459,8 @@ def _syntax_problem(error: yaml.MarkedYAMLError, filename: str) -> Problem:
     """A YAML syntax (or composition, or construction) error as a located problem in plain words."""
     mark = error.problem_mark or error.context_mark
     problem = (error.problem or "").strip()
+    if isinstance(error, _LimitError) and mark is not None:
+        return Problem(filename, *_mark_position(mark), problem)
     context = (error.context or "").strip()
     where = ""
     if error.context_mark is not None:
