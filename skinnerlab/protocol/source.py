@@ -954,7 +954,7 @@ def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseMod
 def _inner_position(document: YamlDocument, loc: Loc, error: _Error) -> tuple[tuple[int, int], str] | None:
     """For an error raised while parsing a text value (its context carries the ``line`` and
     ``column`` of the fault within the text): that fault's position in the file, and a hint
-    when YAML cut the value short at a comma inside ``{...}`` or ``[...]``."""
+    when the fault is at the end of the value because YAML cut it short at a ',' in ``{...}``."""
     line, column = error.ctx.get("line"), error.ctx.get("column")
     if not isinstance(line, int) or not isinstance(column, int):
         return None
@@ -963,7 +963,9 @@ def _inner_position(document: YamlDocument, loc: Loc, error: _Error) -> tuple[tu
     if not isinstance(node, yaml.ScalarNode):
         return None
     hint = ""
-    if node.style is None and "end of the text" in str(error.ctx.get("message", "")) and _in_flow(document, node):
+    lines = node.value.split("\n")
+    at_end = line >= len(lines) and column > len(lines[-1])
+    if node.style is None and at_end and _character_after(node) == ",":
         hint = " (a ',' inside {...} or [...] ends the value in YAML: put the value in quotes)"
     return scalar_position(node, line, column), hint
 
@@ -980,25 +982,15 @@ def _key_node(document: YamlDocument, loc: Loc) -> yaml.Node | None:
     return None
 
 
-def _in_flow(document: YamlDocument, node: yaml.Node) -> bool:
-    """True when ``node`` sits inside a flow collection (``{...}`` or ``[...]``)."""
-
-    def search(current: yaml.Node, inside: bool) -> bool | None:
-        if current is node:
-            return inside
-        children: list[yaml.Node] = []
-        if isinstance(current, yaml.MappingNode):
-            children = [child for pair in current.value for child in pair]
-        elif isinstance(current, yaml.SequenceNode):
-            children = list(current.value)
-        flow = inside or bool(getattr(current, "flow_style", False))
-        for child in children:
-            found = search(child, flow)
-            if found is not None:
-                return found
-        return None
-
-    return bool(search(document.root, False))
+def _character_after(node: yaml.Node) -> str:
+    """The first character after ``node`` in the source, past spaces and tabs ("" at the end)."""
+    mark = node.end_mark
+    if mark is None or mark.buffer is None or mark.pointer is None:
+        return ""
+    index = mark.pointer
+    while index < len(mark.buffer) and mark.buffer[index] in " \t":
+        index += 1
+    return mark.buffer[index : index + 1].strip("\0")
 
 
 # --------------------------------------------------------------------------------------------------
