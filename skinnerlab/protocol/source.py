@@ -322,7 +322,10 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
             raise ProtocolError(sorted(faults, key=lambda p: (p.line, p.column)))
         data = loader.construct_document(root)
     except yaml.MarkedYAMLError as error:
-        raise ProtocolError([_syntax_problem(error, filename)]) from None
+        problem = _syntax_problem(error, filename)
+        if not isinstance(error, _LimitError):
+            problem = _look_alike_cause(text, error, problem) or problem
+        raise ProtocolError([problem]) from None
     except ReaderError as error:
         line, column = text_position(text, error.position)
         character = f"#x{error.character:04x}" if isinstance(error.character, int) else repr(error.character)
@@ -393,6 +396,23 @@ def _look_alike_indentation(text: str, filename: str) -> list[Problem]:
             message = f"{character} in the indentation: YAML indents with ordinary spaces only; replace it"
             problems.append(Problem(filename, number, match.end() + 1, message))
     return problems
+
+
+def _look_alike_cause(text: str, error: yaml.MarkedYAMLError, problem: Problem) -> Problem | None:
+    """A problem at a look-alike of a space on the lines of a syntax error (from its context to
+    its problem): the likely cause, which YAML read as text and so reported as something else."""
+    marks = [mark for mark in (error.context_mark, error.problem_mark) if mark is not None]
+    if not marks:
+        return None
+    first, last = min(mark.line for mark in marks), max(mark.line for mark in marks)
+    lines = LINE_BREAK.split(text.removeprefix("\ufeff"))
+    for number in range(first, min(last, len(lines) - 1) + 1):
+        column = next((i for i, c in enumerate(lines[number]) if _look_alike(c)), None)
+        if column is not None:
+            character = _character_name(lines[number][column])
+            message = f"{character}, which YAML does not read as a space (it reports: {problem.message})"
+            return Problem(problem.file, number + 1, column + 1, message)
+    return None
 
 
 def _look_alike_separators(root: yaml.Node, filename: str) -> Iterator[Problem]:

@@ -112,6 +112,68 @@ CASES = [
         "1:1",
         "expected a mapping of keys at the top level, found a list",
     ),
+    # --- invisible look-alikes of a space, reported where they are, not a line later -------------
+    Case(
+        "no-break-space-indentation",
+        replaced("  start: home", "\u00a0 start: home"),
+        "5:1",
+        "a no-break space (U+00A0) in the indentation: YAML indents with ordinary spaces only",
+    ),
+    Case(
+        "figure-space-inside-indentation",
+        replaced(TRIALS, "  \u2007 trials: 10\n"),
+        "19:3",
+        "a figure space (U+2007) in the indentation",
+    ),
+    Case(
+        "narrow-no-break-space-after-a-list-dash",
+        replaced("  - name: train", "  - \u202fname: train"),
+        "18:5",
+        "a narrow no-break space (U+202F) in the indentation",
+    ),
+    Case(
+        "ideographic-space-indentation",
+        replaced("  actions:", "\u3000 actions:"),
+        "12:1",
+        "an ideographic space (U+3000) in the indentation",
+    ),
+    Case(
+        "zero-width-space-indentation",
+        replaced("  start: home", "\u200b  start: home"),
+        "5:1",
+        "a zero width space (U+200B) in the indentation",
+    ),
+    Case(
+        "no-break-space-after-a-colon",
+        replaced("  start: home", "  start:\u00a0home"),
+        "5:9",
+        "a no-break space (U+00A0), which YAML does not read as a space (it reports: expected ':' after this key",
+    ),
+    Case(
+        "no-break-space-after-a-colon-in-a-list",
+        replaced("[home, dispenser, lever-loc]", "\n    - home\n    - dispenser:\u00a0lever-loc"),
+        "6:17",
+        "a no-break space (U+00A0) after ':': YAML needs an ordinary space there",
+    ),
+    Case(
+        "zero-width-space-in-a-key",
+        replaced("  start: home", "  sta\u200brt: home"),
+        "5:6",
+        "a zero width space (U+200B) in the key 'sta\\u200brt'",
+    ),
+    # --- hints that name the real character ----------------------------------------------------
+    Case(
+        "comma-cuts-a-flow-value-short",
+        replaced("{after: 20, do: [lever := retracted]", "{after: uniform(5, 15), do: [lever := retracted]"),
+        "28:37",
+        "found the end of the text (a ',' inside {...} or [...] ends the value in YAML: put the value in quotes)",
+    ),
+    Case(
+        "colon-in-a-flow-duration-is-named-as-a-colon",
+        replaced("{after: 20, do:", "{after: 1:30, do:"),
+        "28:29",
+        "timeout.after: expected the end of the text, found the character ':'",
+    ),
     # --- the schema --------------------------------------------------------------------------
     Case("unknown-top-level-key", BASE + "titel: Base\n", "34:1", "unknown key 'titel'; did you mean 'title'?"),
     Case(
@@ -503,3 +565,11 @@ def test_set_on_a_protocol_without_a_subject_section() -> None:
     loaded = read_protocol(text, "p.yaml", ["subject.exploration=0.3"])
     assert loaded.protocol.subject.kind == "skinnerbot"
     assert loaded.protocol.subject.exploration == 0.3
+
+
+def test_the_comma_hint_is_given_only_when_a_comma_cut_the_value() -> None:
+    for written in ("{after: 1:30, do:", "{after: 1 30, do:", "{after: uniform(5 15), do:"):
+        problems = problems_of(Case("hint", replaced("{after: 20, do:", written), "", ""))
+        assert not any("ends the value" in problem.message for problem in problems), problems
+    problems = problems_of(Case("hint", replaced("{after: 20, do:", "{after: uniform(5, 15), do:"), "", ""))
+    assert "a ',' inside {...} or [...] ends the value" in problems[0].message
