@@ -301,12 +301,15 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
         message = f"the text is larger than {MAX_FILE_BYTES // 2**20} MiB, the limit for a protocol (MAX_FILE_BYTES)"
         raise ProtocolError([Problem(filename, 0, 0, message)])
     indentation = _look_alike_indentation(text, filename)
-    if indentation:
-        raise ProtocolError(indentation)
     loader: _CoreSchemaLoader | None = None
     try:
         loader = _CoreSchemaLoader(text)
         root = loader.get_single_node()
+        if indentation and root is not None:  # the text of a block or quoted value may hold anything
+            inside = _continuation_lines(root)
+            indentation = [problem for problem in indentation if problem.line not in inside]
+        if indentation:
+            raise ProtocolError(indentation)
         if root is None or (isinstance(root, yaml.ScalarNode) and root.value == "" and not root.style):
             raise ProtocolError(
                 [Problem(filename, 1, 1, "the file is empty; expected a mapping of keys such as 'name: ...'")]
@@ -322,6 +325,8 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
             raise ProtocolError(sorted(faults, key=lambda p: (p.line, p.column)))
         data = loader.construct_document(root)
     except yaml.MarkedYAMLError as error:
+        if indentation and not isinstance(error, _LimitError):  # the likely cause of the error
+            raise ProtocolError(indentation) from None
         problem = _syntax_problem(error, filename)
         if not isinstance(error, _LimitError):
             problem = _look_alike_cause(text, error, problem) or problem
@@ -396,6 +401,26 @@ def _look_alike_indentation(text: str, filename: str) -> list[Problem]:
             message = f"{character} in the indentation: YAML indents with ordinary spaces only; replace it"
             problems.append(Problem(filename, number, match.end() + 1, message))
     return problems
+
+
+def _continuation_lines(root: yaml.Node) -> set[int]:
+    """The 1-based lines that continue a scalar begun on an earlier line (block, quoted or plain)."""
+    lines: set[int] = set()
+    seen: set[int] = set()
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(child for pair in node.value for child in pair)
+        elif node.end_mark.line > node.start_mark.line:
+            last = node.end_mark.line + (1 if node.end_mark.column > 0 else 0)
+            lines.update(range(node.start_mark.line + 2, last + 1))
+    return lines
 
 
 def _look_alike_cause(text: str, error: yaml.MarkedYAMLError, problem: Problem) -> Problem | None:
@@ -529,6 +554,8 @@ def _syntax_problem(error: yaml.MarkedYAMLError, filename: str) -> Problem:
         message = problem
     elif context == "expected a single document in the stream":
         message = "the file holds more than one YAML document ('---'); expected exactly one"
+    elif match := re.fullmatch(r"found duplicate anchor '(.*)'; first occurrence", context):
+        message = f"the anchor '&{match[1]}' is defined twice (first at {where}); give each anchor its own name"
     elif match := re.fullmatch(r"found undefined alias '(.*)'", problem):
         message = f"unknown alias '*{match[1]}': no anchor '&{match[1]}' is defined before it"
     elif match := re.fullmatch(r"could not determine a constructor for the tag '(.*)'", problem):

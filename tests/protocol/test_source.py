@@ -13,7 +13,9 @@ from hypothesis import strategies as st
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator
 
 from skinnerlab.errors import Problem, ProtocolError
+from skinnerlab.protocol import source
 from skinnerlab.protocol.source import (
+    MAX_DEPTH,
     YamlDocument,
     load_model,
     load_yaml,
@@ -254,6 +256,89 @@ def test_top_level_must_be_a_mapping(text: str, found: str) -> None:
 def test_deep_nesting_is_a_problem_not_a_recursion_error() -> None:
     (problem,) = yaml_problems("a: " + "[" * 900 + "\n")
     assert problem.file == "p.yaml"
+    assert (problem.line, problem.column) == (1, 3 + MAX_DEPTH)  # the first '[' past the limit
+    assert problem.message.startswith("nested too deeply")
+
+
+def test_a_duplicate_anchor_is_worded_and_located() -> None:
+    (problem,) = yaml_problems("a: &x 1\nb: &x 2\n")
+    assert (problem.line, problem.column) == (2, 4)
+    assert (
+        problem.message == "the anchor '&x' is defined twice (first at line 1, column 4); give each anchor its own name"
+    )
+
+
+def test_a_text_over_the_size_limit_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(source, "MAX_FILE_BYTES", 2 * 2**20)
+    assert load_yaml("a: " + "x" * (2 * 2**20 - 4) + "\n", "p.yaml").data["a"].startswith("x")
+    (problem,) = yaml_problems("a: " + "é" * 2**20 + "\n")  # fewer characters than the limit, more bytes
+    assert (problem.line, problem.message) == (
+        0,
+        "the text is larger than 2 MiB, the limit for a protocol (MAX_FILE_BYTES)",
+    )
+
+
+def test_a_byte_order_mark_at_the_start_of_the_text_is_no_fault() -> None:
+    assert load_yaml("\ufeffa: 1\n", "p.yaml").data == {"a": 1}
+    (problem,) = yaml_problems("\ufeffa: 1\nb: c: d\n")
+    assert (problem.line, problem.column) == (2, 5)
+
+
+# --------------------------------------------------------------------------------------------------
+# Look-alikes of a space
+# --------------------------------------------------------------------------------------------------
+
+
+def test_a_no_break_space_indenting_a_line_is_reported_on_that_line() -> None:
+    # PyYAML reads the no-break spaces as text and fails only at the next line, with "unexpected ':'"
+    (problem,) = yaml_problems("name: x\nlight:\n\u00a0\u00a0color: red\n  level: 2\n")
+    assert (problem.line, problem.column) == (3, 1)
+    assert problem.message == (
+        "a no-break space (U+00A0) in the indentation: YAML indents with ordinary spaces only; replace it"
+    )
+
+
+@pytest.mark.parametrize(
+    ("character", "name"),
+    [
+        ("\u2007", "a figure space (U+2007)"),
+        ("\u202f", "a narrow no-break space (U+202F)"),
+        ("\u3000", "an ideographic space (U+3000)"),
+        ("\u200b", "a zero width space (U+200B)"),
+        ("\u2060", "a word joiner (U+2060)"),
+        ("\ufeff", "a zero width no-break space (U+FEFF)"),
+        ("\u2003", "an em space (U+2003)"),
+    ],
+)
+def test_every_look_alike_of_a_space_in_the_indentation_is_named(character: str, name: str) -> None:
+    problems = yaml_problems(f"light:\n  color: red\n {character}level: 2\n")
+    assert [(p.line, p.column, p.message.split(" in the")[0]) for p in problems] == [(3, 2, name)]
+
+
+def test_look_alikes_inside_quoted_and_block_values_are_text() -> None:
+    text = "a: \"x\u00a0y\"\nb: x\u00a0y\nc: |\n  one\n  \u00a0two\nd: >\n  one\n  \u3000two\ne: 'p\n  \u00a0q'\n"
+    assert load_yaml(text, "p.yaml").data == {
+        "a": "x\u00a0y",
+        "b": "x\u00a0y",
+        "c": "one\n\u00a0two\n",
+        "d": "one \u3000two\n",
+        "e": "p \u00a0q",
+    }
+
+
+def test_a_look_alike_in_a_key_or_after_a_separator() -> None:
+    (problem,) = yaml_problems("a:\n  b\u200b: 1\n")
+    assert (problem.line, problem.column, problem.message) == (
+        2,
+        4,
+        "a zero width space (U+200B) in the key 'b\\u200b': replace it with a space, or delete it",
+    )
+    (problem,) = yaml_problems("a:\n  - b:\u00a0c\n")
+    assert (problem.line, problem.column) == (2, 7)
+    assert problem.message == "a no-break space (U+00A0) after ':': YAML needs an ordinary space there"
+    (problem,) = yaml_problems("a:\n  -\u00a0c\n")
+    assert (problem.line, problem.column) == (2, 4)
+    assert "after '-'" in problem.message
 
 
 # --------------------------------------------------------------------------------------------------
