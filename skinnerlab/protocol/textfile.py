@@ -138,7 +138,10 @@ def decode_text(data: bytes, filename: str) -> str:
         before = valid[: error.start].decode("utf-8")
         line, column = text_position(before, len(before))
         byte = valid[error.start]
-        message = f"the byte 0x{byte:02X} is not UTF-8 text{_single_byte_hint(byte)}; save the file as UTF-8"
+        if nul >= 0:  # bytes that are not UTF-8, and NULs: binary content, not text in another encoding
+            message = f"the byte 0x{byte:02X} is not UTF-8, and the file holds NUL bytes: this is not a text file"
+        else:
+            message = f"the byte 0x{byte:02X} is not UTF-8 text{_single_byte_hint(byte)}; save the file as UTF-8"
         raise ProtocolError([Problem(filename, line, column, message)]) from None
     if nul >= 0:
         line, column = text_position(text, len(text))

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -162,3 +164,98 @@ def test_schema_out_into_a_missing_directory(runner: CliRunner, tmp_path: Path) 
     assert result.exit_code == 1
     assert "no-such-directory" in result.stderr
     no_traceback(result)
+
+
+# --------------------------------------------------------------------------------------------------
+# Files of any shape: encodings, sizes, devices, alias bombs, look-alike spaces (issue 10)
+# --------------------------------------------------------------------------------------------------
+
+MAGAZINE = ROOT / "protocols" / "magazine.yaml"
+
+
+def validate_one(runner: CliRunner, path: Path | str) -> str:
+    """The stderr of ``validate PATH`` for a file that must be refused (exit 1, no traceback, no ok line)."""
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 1, result.stdout
+    assert result.stdout == ""
+    no_traceback(result)
+    return result.stderr
+
+
+def test_validate_locates_a_latin_1_byte(runner: CliRunner, tmp_path: Path) -> None:
+    lines = MAGAZINE.read_bytes().splitlines(keepends=True)
+    lines[2] = "title: Magazine training, for a café rat\n".encode("latin-1")  # é at 3:36
+    path = tmp_path / "latin.yaml"
+    path.write_bytes(b"".join(lines))
+    assert validate_one(runner, path).splitlines() == [
+        f"{path}:3:36: the byte 0xE9 is not UTF-8 text (in Latin-1 or Windows-1252 it would be 'é'); "
+        "save the file as UTF-8"
+    ]
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-16-le"])
+def test_validate_names_utf_16(runner: CliRunner, tmp_path: Path, encoding: str) -> None:
+    path = tmp_path / "wide.yaml"
+    path.write_bytes(MAGAZINE.read_text(encoding="utf-8").encode(encoding))
+    assert validate_one(runner, path).splitlines() == [f"{path}: is UTF-16 text; save it as UTF-8"]
+
+
+def test_validate_accepts_a_utf_8_byte_order_mark(runner: CliRunner, tmp_path: Path) -> None:
+    path = tmp_path / "bom.yaml"
+    path.write_bytes(b"\xef\xbb\xbf" + MAGAZINE.read_bytes())
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.startswith(f"{path}: ok")
+
+
+def test_validate_refuses_binary_content(runner: CliRunner, tmp_path: Path) -> None:
+    path = tmp_path / "trace.yaml"
+    path.write_bytes(b"\x89MCAP0\r\n\x01\x00\x00\x00")
+    (line,) = validate_one(runner, path).splitlines()
+    assert line == f"{path}:1:1: the byte 0x89 is not UTF-8, and the file holds NUL bytes: this is not a text file"
+
+
+def test_validate_refuses_a_file_over_the_size_limit(runner: CliRunner, tmp_path: Path) -> None:
+    path = tmp_path / "huge.yaml"
+    with path.open("wb") as file:
+        file.write(MAGAZINE.read_bytes())
+        file.write(b"# padding\n" * (5 * 2**20 // 10 + 1))
+    assert validate_one(runner, path).splitlines() == [
+        f"{path}: is larger than 5 MiB, the limit for a protocol file (MAX_FILE_BYTES); is it really a protocol?"
+    ]
+
+
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="no /dev/zero here")
+def test_validate_dev_zero_ends_at_once_with_a_message() -> None:
+    # in a child process with its memory capped: the old code read /dev/zero until memory ran out
+    code = (
+        "import resource, sys\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (2 * 1024**3, 2 * 1024**3))\n"
+        "from skinnerlab.cli import main\n"
+        "sys.argv = ['skinnerlab', 'validate', '/dev/zero']\n"
+        "main()\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
+    assert result.returncode == 1, result.stderr
+    assert result.stderr == "/dev/zero: is a character device, not a regular file; a protocol must be a file on disk\n"
+    assert result.stdout == ""
+
+
+def test_validate_refuses_an_alias_bomb_at_the_alias(runner: CliRunner, tmp_path: Path) -> None:
+    levels = [f"l{level}: &l{level} [{', '.join([f'*l{level - 1}'] * 10)}]" for level in range(1, 10)]
+    path = tmp_path / "bomb.yaml"
+    path.write_text("\n".join(["l0: &l0 [lol]", *levels]) + "\n", encoding="utf-8")
+    (line,) = validate_one(runner, path).splitlines()
+    assert line.startswith(f"{path}:6:25: the document is too large: with the alias '*l4' (21,111 nodes)")
+
+
+def test_validate_names_a_no_break_space_in_the_indentation(runner: CliRunner, tmp_path: Path) -> None:
+    text = MAGAZINE.read_text(encoding="utf-8")
+    assert text.count("\n        ready:\n") == 1
+    line = text[: text.index("\n        ready:\n")].count("\n") + 2
+    path = tmp_path / "nbsp.yaml"
+    path.write_text(text.replace("\n        ready:\n", "\n\u00a0       ready:\n"), encoding="utf-8")
+    assert validate_one(runner, path).splitlines() == [
+        f"{path}:{line}:1: a no-break space (U+00A0) in the indentation: YAML indents with ordinary spaces only; "
+        "replace it"
+    ]

@@ -82,7 +82,9 @@ def test_a_nul_byte_means_binary_content_and_is_located() -> None:
 
 
 def test_the_first_fault_is_reported_whether_nul_or_bad_utf_8() -> None:
-    assert problem_of(b"a: \xe9\nb: \x00\n").line == 1
+    problem = problem_of(b"a: \xe9\nb: \x00\n")
+    assert (problem.line, problem.column) == (1, 4)
+    assert problem.message == "the byte 0xE9 is not UTF-8, and the file holds NUL bytes: this is not a text file"
     assert problem_of(b"a: \x00\nb: \xe9\n").message.startswith("a NUL byte")
 
 
