@@ -4,6 +4,21 @@ The document is composed once into a node tree and kept, so that a pydantic erro
 offset inside a scalar value) can be traced back to the line and column the user wrote. The
 loader follows the YAML 1.2 core schema (``on``/``off``/``yes``/``no`` stay strings, ``1e3`` is a
 float, ``10:30`` is a string) and rejects duplicate keys. Nothing here knows about protocols.
+
+Limits, so that no text can make loading hang or exhaust memory:
+
+- :data:`MAX_NODES` (100,000): the values, lists and mappings of a document once its aliases are
+  expanded, counted while composing (an alias counts the whole node it names, at every use), so
+  that an alias bomb ("billion laughs") or a merge-key bomb (``<<: [*a, *a]`` nested) is refused
+  at the alias that crosses the limit, before anything is constructed;
+- :data:`MAX_DEPTH` (100): lists and mappings nested inside each other (``[[[[...``);
+- ``MAX_FILE_BYTES`` (5 MiB, from :mod:`skinnerlab.protocol.textfile`): the size of the text;
+- an alias inside the very node it names (a recursive document) is refused.
+
+Characters that look like a space but are not one to YAML (a no-break space, U+2007, U+202F,
+U+3000, zero-width spaces...) are named at their line and column when they indent a line, sit
+in a plain key, or follow a ':' or '-' where YAML needs a real space, rather than reported a
+line later as whatever YAML made of them.
 """
 
 from __future__ import annotations
