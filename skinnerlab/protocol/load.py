@@ -8,7 +8,7 @@ and the checker (names that do not exist, phases that cannot be reached, stages 
 Before any of them, :func:`load_protocol` reads the file through
 :func:`skinnerlab.protocol.textfile.read_text_file`: a regular file (not a FIFO or a device such
 as ``/dev/zero``) of at most ``MAX_FILE_BYTES`` (5 MiB) of UTF-8 text, every other encoding named
-and every bad byte located. The YAML pass then holds a document to ``MAX_NODES`` (100,000) nodes
+and every bad byte located. The YAML pass then holds a document to ``MAX_NODES`` (50,000) nodes
 with its aliases expanded and ``MAX_DEPTH`` (100) levels of nesting (see
 :mod:`skinnerlab.protocol.source`), so no protocol file can make loading hang or run out of memory.
 """

@@ -7,7 +7,7 @@ float, ``10:30`` is a string) and rejects duplicate keys. Nothing here knows abo
 
 Limits, so that no text can make loading hang or exhaust memory:
 
-- :data:`MAX_NODES` (100,000): the values, lists and mappings of a document once its aliases are
+- :data:`MAX_NODES` (50,000): the values, lists and mappings of a document once its aliases are
   expanded, counted while composing (an alias counts the whole node it names, at every use), so
   that an alias bomb ("billion laughs") or a merge-key bomb (``<<: [*a, *a]`` nested) is refused
   at the alias that crosses the limit, before anything is constructed;
@@ -56,8 +56,8 @@ Loc = Sequence[str | int]
 
 #: The most nodes (scalars, lists and mappings) a document may have once its aliases are expanded:
 #: an alias counts as many nodes as the node it names, at every use. The largest shipped protocol
-#: has about a thousand; this bounds the time and memory that validating a file can take.
-MAX_NODES = 100_000
+#: (dmts) has 435; this bounds the time and memory that validating a file can take.
+MAX_NODES = 50_000
 #: The deepest nesting of lists and mappings in a document (a protocol needs about ten).
 MAX_DEPTH = 100
 

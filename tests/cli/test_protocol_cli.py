@@ -246,7 +246,7 @@ def test_validate_refuses_an_alias_bomb_at_the_alias(runner: CliRunner, tmp_path
     path = tmp_path / "bomb.yaml"
     path.write_text("\n".join(["l0: &l0 [lol]", *levels]) + "\n", encoding="utf-8")
     (line,) = validate_one(runner, path).splitlines()
-    assert line.startswith(f"{path}:6:25: the document is too large: with the alias '*l4' (21,111 nodes)")
+    assert line.startswith(f"{path}:6:15: the document is too large: with the alias '*l4' (21,111 nodes)")
 
 
 def test_validate_names_a_no_break_space_in_the_indentation(runner: CliRunner, tmp_path: Path) -> None:

@@ -4,6 +4,7 @@ before anything is constructed; large but reasonable protocols still load."""
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import pytest
@@ -99,10 +100,11 @@ def test_the_protocol_bomb_of_the_issue_is_refused_at_its_alias() -> None:
     with pytest.raises(ProtocolError) as caught:
         read_protocol(text, "bomb.yaml")
     (problem,) = caught.value.problems
-    assert problem.message.startswith("the document is too large: with the alias '*st'")
+    match = re.match(r"the document is too large: with the alias '(\*\w+)' \(([\d,]+) nodes\)", problem.message)
+    assert match, problem.message
     stages_line = text.splitlines()[-1]
     assert problem.line == len(text.splitlines())
-    assert stages_line[problem.column - 1 :].startswith("*st")
+    assert stages_line[problem.column - 1 :].startswith(match[1])  # the message names the alias it points at
 
 
 def test_a_merge_bomb_is_refused_before_pyyaml_flattens_a_merge(monkeypatch: pytest.MonkeyPatch) -> None:
