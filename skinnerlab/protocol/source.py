@@ -868,9 +868,29 @@ def validation_problems(
         _Error(e["type"], tuple(e["loc"]), e["msg"], e.get("input"), dict(e.get("ctx") or {}))
         for e in error.errors(include_url=False)
     ]
-    problems = [_problem(document, e, model) for e in _condense(document, errors)]
-    unique = list(dict.fromkeys(problems))
-    return sorted(unique, key=lambda problem: (problem.line, problem.column))
+    # one problem per place and message: a faulty value used through aliases is reported once
+    places: dict[tuple[int, int, str], list[str]] = {}
+    for path, line, column, message in (_problem(document, e, model) for e in _condense(document, errors)):
+        paths = places.setdefault((line, column, message), [])
+        if path not in paths:
+            paths.append(path)
+    problems = []
+    for (line, column, message), paths in places.items():
+        text = f"{paths[0]}: {message}" if paths[0] else message
+        if len(paths) > 1:
+            others = len(paths) - 1
+            text += f" (and at {others:,} other path{'s' * (others > 1)} that use this value through aliases)"
+        problems.append(Problem(document.filename, line, column, text))
+    return sorted(problems, key=lambda problem: (problem.line, problem.column))
+
+
+class _Located(NamedTuple):
+    """A reworded error: the dotted path it names in the document, where it is, and what it says."""
+
+    path: str
+    line: int
+    column: int
+    message: str
 
 
 def _in_document(document: YamlDocument, error: _Error) -> set[int]:
@@ -951,7 +971,7 @@ def _describe(value: Any) -> str:
     return text if len(text) <= 60 else f"{text[:56]}...{text[-1]}"
 
 
-def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseModel] | None) -> Problem:
+def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseModel] | None) -> _Located:
     """The located, reworded problem for one error."""
     loc = error.loc
     key = False
@@ -1010,7 +1030,7 @@ def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseMod
     if inner is not None:
         (line, column), hint = inner
         message += hint
-    return Problem(document.filename, line, column, f"{path}: {message}" if path else message)
+    return _Located(path, line, column, message)
 
 
 def _inner_position(document: YamlDocument, loc: Loc, error: _Error) -> tuple[tuple[int, int], str] | None:

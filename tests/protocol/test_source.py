@@ -610,3 +610,13 @@ def test_misspelt_discriminator_key_is_pointed_at() -> None:
     problem = one_problem("name: b\nlight: {color: red}\ninputs:\n  - knd: lever\n    name: bar\n")
     assert (problem.line, problem.column) == (4, 5)
     assert problem.message == "inputs.0.knd: unknown key 'knd'; did you mean 'kind'? (missing required key 'kind')"
+
+
+def test_a_faulty_value_used_through_aliases_is_reported_once() -> None:
+    text = "name: b\nlight: {color: red}\ninputs: [&l {kind: lever, name: bar, force: x}, *l, *l]\n"
+    problem = one_problem(text)
+    assert (problem.line, problem.column) == (3, 45)
+    assert problem.message == (
+        "inputs.0.force: Input should be a valid number, unable to parse string as a number "
+        "(and at 2 other paths that use this value through aliases)"
+    )
