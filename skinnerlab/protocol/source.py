@@ -544,7 +544,14 @@ def _syntax_problem(error: yaml.MarkedYAMLError, filename: str) -> Problem:
             message = f"bad indentation: this line does not line up with the keys of the mapping that starts at {where}"
     elif match := re.fullmatch(r"expected ',' or '([\]}])', but got (.*)", problem):
         opener = "[" if match[1] == "]" else "{"
-        message = f"the '{opener}' at {where} is not closed: expected ',' or '{match[1]}', found {_token(match[2])}"
+        found = match[2].strip("'")
+        same_line = mark is not None and error.context_mark is not None and mark.line == error.context_mark.line
+        if found == ":" and same_line:  # on a later line, more likely a bracket left open
+            message = f"unexpected ':' inside the '{opener}' at {where} (a value that contains ': ' must be quoted)"
+        elif found in ("]", "}"):
+            message = f"a '{found}' closes the '{opener}' at {where}: expected ',' or '{match[1]}'"
+        else:
+            message = f"the '{opener}' at {where} is not closed: expected ',' or '{match[1]}', found {_token(match[2])}"
     elif match := re.fullmatch(r"expected the node content, but found (.*)", problem):
         message = f"expected a value, found {_token(match[1])}"
     elif match := re.fullmatch(r"expected '<document start>', but found (.*)", problem):

@@ -205,6 +205,23 @@ def test_bad_indentation_is_located() -> None:
     assert "line 1, column 1" in problem.message
 
 
+@pytest.mark.parametrize(
+    ("text", "position", "message"),
+    [
+        (
+            "a: {b: 1: 2}\n",
+            (1, 9),
+            "unexpected ':' inside the '{' at line 1, column 4 (a value that contains ': ' must be quoted)",
+        ),
+        ("a: {b: 1]\n", (1, 9), "a ']' closes the '{' at line 1, column 4: expected ',' or '}'"),
+        ("a: [1, 2}\n", (1, 9), "a '}' closes the '[' at line 1, column 4: expected ',' or ']'"),
+    ],
+)
+def test_a_closed_bracket_is_not_called_unclosed(text: str, position: tuple[int, int], message: str) -> None:
+    (problem,) = yaml_problems(text)
+    assert ((problem.line, problem.column), problem.message) == (position, message)
+
+
 def test_unclosed_bracket_names_where_it_opened() -> None:
     (problem,) = yaml_problems("a: [1, 2\nb: 3\n")
     assert problem.line == 2
