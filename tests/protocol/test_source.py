@@ -22,6 +22,7 @@ from skinnerlab.protocol.source import (
     scalar_position,
     validation_problems,
 )
+from skinnerlab.protocol.textfile import LINE_BREAK
 
 # --------------------------------------------------------------------------------------------------
 # Tiny models: nested, list of models, dict of models, discriminated and plain unions, a validator
@@ -637,3 +638,15 @@ def test_a_faulty_value_used_through_aliases_is_reported_once() -> None:
         "inputs.0.force: Input should be a valid number, unable to parse string as a number "
         "(and at 2 other paths that use this value through aliases)"
     )
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(alphabet="ab: -[]{}'\"\n#&*|>,\u00a0\u200b\u3000\ufeff\u2028\r", max_size=40))
+def test_look_alikes_and_odd_breaks_never_escape_and_are_always_located(text: str) -> None:
+    try:
+        load_model(text, "fuzz.yaml", Box)
+    except ProtocolError as error:
+        assert error.problems
+        assert all(p.file == "fuzz.yaml" and p.line >= 1 and p.column >= 1 for p in error.problems)
+        lines = len(LINE_BREAK.split(text)) + 1  # a problem at the end of the text is on the line after it
+        assert all(p.line <= lines for p in error.problems)
