@@ -439,19 +439,23 @@ def _continuation_lines(root: yaml.Node) -> set[int]:
 
 
 def _look_alike_cause(text: str, error: yaml.MarkedYAMLError, problem: Problem) -> Problem | None:
-    """A problem at a look-alike of a space on the lines of a syntax error (from its context to
-    its problem): the likely cause, which YAML read as text and so reported as something else."""
+    """A problem at a look-alike of a space after a ':' (or indenting a line) on the lines of a
+    syntax error, from its context to its problem: the likely cause, which YAML read as text and
+    so reported as something else. Not for errors inside quotes, where any character is text."""
     marks = [mark for mark in (error.context_mark, error.problem_mark) if mark is not None]
-    if not marks:
+    if not marks or "quoted scalar" in (error.context or ""):  # inside quotes, any character is text
         return None
     first, last = min(mark.line for mark in marks), max(mark.line for mark in marks)
     lines = LINE_BREAK.split(text.removeprefix("\ufeff"))
     for number in range(first, min(last, len(lines) - 1) + 1):
-        column = next((i for i, c in enumerate(lines[number]) if _look_alike(c)), None)
-        if column is not None:
-            character = _character_name(lines[number][column])
-            message = f"{character}, which YAML does not read as a space (it reports: {problem.message})"
-            return Problem(problem.file, number + 1, column + 1, message)
+        line = lines[number]
+        indent = _INDENT.match(line)
+        for column, character in enumerate(line):
+            separator = column > 0 and line[column - 1] == ":"
+            if _look_alike(character) and (separator or (indent is not None and column == indent.end())):
+                name = _character_name(character)
+                message = f"{name}, which YAML does not read as a space (it reports: {problem.message})"
+                return Problem(problem.file, number + 1, column + 1, message)
     return None
 
 
