@@ -4,6 +4,13 @@ Three passes, each reporting every problem it finds as ``FILE:LINE:COL: message`
 (syntax, duplicate keys), the schema (unknown keys, wrong types, expressions that do not parse),
 and the checker (names that do not exist, phases that cannot be reached, stages that cannot end).
 ``--set key=value`` overrides are applied to the data between the first two.
+
+Before any of them, :func:`load_protocol` reads the file through
+:func:`skinnerlab.protocol.textfile.read_text_file`: a regular file (not a FIFO or a device such
+as ``/dev/zero``) of at most ``MAX_FILE_BYTES`` (5 MiB) of UTF-8 text, every other encoding named
+and every bad byte located. The YAML pass then holds a document to ``MAX_NODES`` (50,000) nodes
+with its aliases expanded and ``MAX_DEPTH`` (100) levels of nesting (see
+:mod:`skinnerlab.protocol.source`), so no protocol file can make loading hang or run out of memory.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ from skinnerlab.parameters import SubjectParameters
 from skinnerlab.protocol.check import Finding, check_protocol
 from skinnerlab.protocol.model import Protocol
 from skinnerlab.protocol.source import YamlDocument, load_yaml, scalar_position, validation_problems
+from skinnerlab.protocol.textfile import read_text_file
 
 __all__ = ["LoadedProtocol", "Override", "load_protocol", "parse_override", "read_protocol"]
 
@@ -203,16 +211,11 @@ def _dotted(loc: Sequence[str | int]) -> str:
 
 
 def load_protocol(path: str | Path, overrides: Iterable[Override | str] = ()) -> LoadedProtocol:
-    """Read, validate and check the protocol file at ``path``; raises ProtocolError."""
+    """Read, validate and check the protocol file at ``path``; raises ProtocolError.
+
+    The file must be a regular file of at most ``MAX_FILE_BYTES`` (5 MiB) of UTF-8 text; see
+    :mod:`skinnerlab.protocol.textfile`.
+    """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ProtocolError([Problem(str(path), 0, 0, "no such file")]) from None
-    except IsADirectoryError:
-        raise ProtocolError([Problem(str(path), 0, 0, "is a directory, not a protocol file")]) from None
-    except UnicodeDecodeError as error:
-        raise ProtocolError([Problem(str(path), 0, 0, f"is not UTF-8 text ({error.reason})")]) from None
-    except OSError as error:
-        raise ProtocolError([Problem(str(path), 0, 0, f"cannot be read: {error.strerror}")]) from None
+    text = read_text_file(path)
     return read_protocol(text, str(path), overrides)

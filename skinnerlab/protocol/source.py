@@ -4,12 +4,28 @@ The document is composed once into a node tree and kept, so that a pydantic erro
 offset inside a scalar value) can be traced back to the line and column the user wrote. The
 loader follows the YAML 1.2 core schema (``on``/``off``/``yes``/``no`` stay strings, ``1e3`` is a
 float, ``10:30`` is a string) and rejects duplicate keys. Nothing here knows about protocols.
+
+Limits, so that no text can make loading hang or exhaust memory:
+
+- :data:`MAX_NODES` (50,000): the values, lists and mappings of a document once its aliases are
+  expanded, counted while composing (an alias counts the whole node it names, at every use), so
+  that an alias bomb ("billion laughs") or a merge-key bomb (``<<: [*a, *a]`` nested) is refused
+  at the alias that crosses the limit, before anything is constructed;
+- :data:`MAX_DEPTH` (100): lists and mappings nested inside each other (``[[[[...``);
+- ``MAX_FILE_BYTES`` (5 MiB, from :mod:`skinnerlab.protocol.textfile`): the size of the text;
+- an alias inside the very node it names (a recursive document) is refused.
+
+Characters that look like a space but are not one to YAML (a no-break space, U+2007, U+202F,
+U+3000, zero-width spaces...) are named at their line and column when they indent a line, sit
+in a plain key, or follow a ':' or '-' where YAML needs a real space, rather than reported a
+line later as whatever YAML made of them.
 """
 
 from __future__ import annotations
 
 import re
 import types
+import unicodedata
 from collections import defaultdict
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -24,6 +40,7 @@ from yaml.reader import ReaderError
 from yaml.scanner import Scanner
 
 from skinnerlab.errors import Problem, ProtocolError, did_you_mean
+from skinnerlab.protocol.textfile import LINE_BREAK, MAX_FILE_BYTES, text_position
 
 __all__ = [
     "YamlDocument",
@@ -37,11 +54,22 @@ M = TypeVar("M", bound=pydantic.BaseModel)
 
 Loc = Sequence[str | int]
 
+#: The most nodes (scalars, lists and mappings) a document may have once its aliases are expanded:
+#: an alias counts as many nodes as the node it names, at every use. The largest shipped protocol
+#: (dmts) has 435; this bounds the time and memory that validating a file can take.
+MAX_NODES = 50_000
+#: The deepest nesting of lists and mappings in a document (a protocol needs about ten).
+MAX_DEPTH = 100
+
 _MAX_LISTED_KEYS = 12
 _TAG_PREFIX = "tag:yaml.org,2002:"
 _MAPPING_ERRORS = frozenset({"model_type", "dict_type", "model_attributes_type", "mapping_type"})
 _MISSING_ERRORS = frozenset({"missing", "missing_argument", "missing_keyword_only_argument"})
 _QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
+#: Characters that show as nothing (zero-width spaces and joiners, a byte-order mark inside the text).
+_INVISIBLE = frozenset("\u200b\u200c\u200d\u2060\ufeff\u180e")
+#: A line's indentation, with the '- ' and '? ' indicators that indent what follows them.
+_INDENT = re.compile(r"[ \t]*(?:[-?][ \t]+)*")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -49,11 +77,62 @@ _QUOTED = re.compile(r"'((?:[^'\\]|\\.)*)'")
 # --------------------------------------------------------------------------------------------------
 
 
+class _LimitError(yaml.composer.ComposerError):
+    """A document past one of the loader's limits (its size with aliases expanded, or its depth)."""
+
+
 class _CoreSchemaLoader(yaml.SafeLoader):
-    """A safe loader whose implicit types are those of the YAML 1.2 core schema, not YAML 1.1's."""
+    """A safe loader whose implicit types are those of the YAML 1.2 core schema, not YAML 1.1's.
+
+    It also counts the nodes of the document as aliases expand it (an alias counts as many nodes
+    as the node it names, at every use) and the nesting depth, and stops at :data:`MAX_NODES` and
+    :data:`MAX_DEPTH`, before anything is constructed: neither an alias bomb nor a merge-key bomb
+    (``<<: [*a, *a]``, nested) nor ``[[[[...`` can take more than a moment or much memory.
+    """
 
     yaml_implicit_resolvers: dict[str | None, list[tuple[str, re.Pattern[str]]]] = {}  # noqa: RUF012
     yaml_constructors: dict[str | None, Any] = {}  # noqa: RUF012
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._expanded = 0  # nodes so far, aliases expanded
+        self._depth = 0  # collections open around the node being composed
+        self._sizes: dict[int, int] = {}  # id(node) -> its size with aliases expanded, once complete
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            node = super().compose_node(parent, index)
+            size = self._sizes.get(id(node))
+            if size is None:  # the anchored collection is still open: the alias is inside it
+                raise _LimitError(
+                    None, None, f"the alias '*{event.anchor}' is inside the very node it names", event.start_mark
+                )
+            self._count(size, event, f"the alias '*{event.anchor}' ({size:,} nodes)")
+            return node
+        if isinstance(event, yaml.CollectionStartEvent) and self._depth >= MAX_DEPTH:
+            message = f"nested too deeply: more than {MAX_DEPTH} lists and mappings inside each other (MAX_DEPTH)"
+            raise _LimitError(None, None, message, event.start_mark)
+        self._count(1, event, "this node")
+        before = self._expanded
+        self._depth += 1
+        try:
+            node = super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+        self._sizes[id(node)] = self._expanded - before + 1
+        return node
+
+    def _count(self, nodes: int, event: yaml.Event, what: str) -> None:
+        self._expanded += nodes
+        if self._expanded > MAX_NODES:
+            raise _LimitError(
+                None,
+                None,
+                f"the document is too large: with {what} it has more than {MAX_NODES:,} values, lists and "
+                "mappings, aliases counted at every use (MAX_NODES)",
+                event.start_mark,
+            )
 
 
 _RESOLVERS: list[tuple[str, str, str]] = [
@@ -233,10 +312,19 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
     Raises :class:`ProtocolError` for a syntax error, duplicate keys, an empty file or a top
     level that is not a mapping; never a YAML exception.
     """
+    if len(text) > MAX_FILE_BYTES or len(text.encode("utf-8", "surrogatepass")) > MAX_FILE_BYTES:
+        message = f"the text is larger than {MAX_FILE_BYTES // 2**20} MiB, the limit for a protocol (MAX_FILE_BYTES)"
+        raise ProtocolError([Problem(filename, 0, 0, message)])
+    indentation = _look_alike_indentation(text, filename)
     loader: _CoreSchemaLoader | None = None
     try:
         loader = _CoreSchemaLoader(text)
         root = loader.get_single_node()
+        if indentation and root is not None:  # the text of a block or quoted value may hold anything
+            inside = _continuation_lines(root)
+            indentation = [problem for problem in indentation if problem.line not in inside]
+        if indentation:
+            raise ProtocolError(indentation)
         if root is None or (isinstance(root, yaml.ScalarNode) and root.value == "" and not root.style):
             raise ProtocolError(
                 [Problem(filename, 1, 1, "the file is empty; expected a mapping of keys such as 'name: ...'")]
@@ -247,14 +335,19 @@ def load_yaml(text: str, filename: str) -> YamlDocument:
             raise ProtocolError(
                 [Problem(filename, line, column, f"expected a mapping of keys at the top level, found {found}")]
             )
-        duplicates = sorted(_duplicate_keys(loader, root, filename), key=lambda p: (p.line, p.column))
-        if duplicates:
-            raise ProtocolError(duplicates)
+        faults = [*_duplicate_keys(loader, root, filename), *_look_alike_separators(root, filename)]
+        if faults:
+            raise ProtocolError(sorted(faults, key=lambda p: (p.line, p.column)))
         data = loader.construct_document(root)
     except yaml.MarkedYAMLError as error:
-        raise ProtocolError([_syntax_problem(error, filename)]) from None
+        if indentation and not isinstance(error, _LimitError):  # the likely cause of the error
+            raise ProtocolError(indentation) from None
+        problem = _syntax_problem(error, filename)
+        if not isinstance(error, _LimitError):
+            problem = _look_alike_cause(text, error, problem) or problem
+        raise ProtocolError([problem]) from None
     except ReaderError as error:
-        line, column = _offset_position(text, error.position)
+        line, column = text_position(text, error.position)
         character = f"#x{error.character:04x}" if isinstance(error.character, int) else repr(error.character)
         raise ProtocolError(
             [Problem(filename, line, column, f"the character {character} is not allowed in a YAML file")]
@@ -300,10 +393,116 @@ def _duplicate_keys(loader: _CoreSchemaLoader, root: yaml.Node, filename: str) -
                     first[identity] = key
 
 
-def _offset_position(text: str, offset: int) -> tuple[int, int]:
-    before = text[:offset]
-    line = before.count("\n") + 1
-    return line, offset - (before.rfind("\n") + 1) + 1
+def _look_alike(character: str) -> bool:
+    """True for a character that looks like a space, or like nothing, but is not one to YAML."""
+    return character in _INVISIBLE or (unicodedata.category(character) == "Zs" and character != " ")
+
+
+def _character_name(character: str) -> str:
+    """``a no-break space (U+00A0)``: the character's Unicode name and code, with an article."""
+    name = unicodedata.name(character, "invisible character").lower()
+    return f"{'an' if name[0] in 'aeiou' else 'a'} {name} (U+{ord(character):04X})"
+
+
+def _look_alike_indentation(text: str, filename: str) -> list[Problem]:
+    """A problem at the first look-alike of a space (no-break, zero-width, ideographic...) that
+    indents a line, or follows a list item's '- ': YAML would read it as text, and report the
+    fault a line later as a mystery."""
+    problems = []
+    for number, line in enumerate(LINE_BREAK.split(text.removeprefix("\ufeff")), start=1):
+        match = _INDENT.match(line)
+        if match and match.end() < len(line) and _look_alike(line[match.end()]):
+            character = _character_name(line[match.end()])
+            message = f"{character} in the indentation: YAML indents with ordinary spaces only; replace it"
+            problems.append(Problem(filename, number, match.end() + 1, message))
+    return problems
+
+
+def _continuation_lines(root: yaml.Node) -> set[int]:
+    """The 1-based lines that continue a scalar begun on an earlier line (block, quoted or plain)."""
+    lines: set[int] = set()
+    seen: set[int] = set()
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(child for pair in node.value for child in pair)
+        elif node.end_mark.line > node.start_mark.line:
+            last = node.end_mark.line + (1 if node.end_mark.column > 0 else 0)
+            lines.update(range(node.start_mark.line + 2, last + 1))
+    return lines
+
+
+def _look_alike_cause(text: str, error: yaml.MarkedYAMLError, problem: Problem) -> Problem | None:
+    """A problem at a look-alike of a space after a ':' (or indenting a line) on the lines of a
+    syntax error, from its context to its problem: the likely cause, which YAML read as text and
+    so reported as something else. Not for errors inside quotes, where any character is text."""
+    marks = [mark for mark in (error.context_mark, error.problem_mark) if mark is not None]
+    if not marks or "quoted scalar" in (error.context or ""):  # inside quotes, any character is text
+        return None
+    first, last = min(mark.line for mark in marks), max(mark.line for mark in marks)
+    lines = LINE_BREAK.split(text.removeprefix("\ufeff"))
+    for number in range(first, min(last, len(lines) - 1) + 1):
+        line = lines[number]
+        indent = _INDENT.match(line)
+        for column, character in enumerate(line):
+            separator = column > 0 and line[column - 1] == ":"
+            if _look_alike(character) and (separator or (indent is not None and column == indent.end())):
+                name = _character_name(character)
+                message = f"{name}, which YAML does not read as a space (it reports: {problem.message})"
+                return Problem(problem.file, number + 1, column + 1, message)
+    return None
+
+
+def _look_alike_separators(root: yaml.Node, filename: str) -> Iterator[Problem]:
+    """A problem at each look-alike of a space where YAML needs a real one, in plain (unquoted)
+    scalars: anywhere in a key (a key is a name), and after a ':' or a leading '-' in a value
+    (``color:\u00a0red`` is one string to YAML, not a key and its value)."""
+    seen: set[int] = set()
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+            scalars = [(item, False) for item in node.value]
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(value for _key, value in node.value)
+            scalars = [pair for key, value in node.value for pair in ((key, True), (value, False))]
+        else:
+            continue
+        for scalar, is_key in scalars:
+            if isinstance(scalar, yaml.ScalarNode) and scalar.style is None and id(scalar) not in seen:
+                seen.add(id(scalar))
+                problem = _look_alike_in(scalar, is_key, filename)
+                if problem is not None:
+                    yield problem
+
+
+def _look_alike_in(node: yaml.ScalarNode, is_key: bool, filename: str) -> Problem | None:
+    """The problem of a look-alike space in a plain scalar (see :func:`_look_alike_separators`)."""
+    value: str = node.value
+    for offset, character in enumerate(value):
+        if not _look_alike(character):
+            continue
+        after = value[offset - 1] if offset else ""
+        if after == ":" or (after == "-" and offset == 1):
+            message = f"{_character_name(character)} after '{after}': YAML needs an ordinary space there"
+        elif is_key:
+            message = f"{_character_name(character)} in the key {value!r}: replace it with a space, or delete it"
+        else:
+            continue
+        before = value[:offset]
+        line, column = scalar_position(node, before.count("\n") + 1, offset - before.rfind("\n"))
+        return Problem(filename, line, column, message)
+    return None
 
 
 def _token(found: str) -> str:
@@ -324,6 +523,8 @@ def _syntax_problem(error: yaml.MarkedYAMLError, filename: str) -> Problem:
     """A YAML syntax (or composition, or construction) error as a located problem in plain words."""
     mark = error.problem_mark or error.context_mark
     problem = (error.problem or "").strip()
+    if isinstance(error, _LimitError) and mark is not None:
+        return Problem(filename, *_mark_position(mark), problem)
     context = (error.context or "").strip()
     where = ""
     if error.context_mark is not None:
@@ -347,7 +548,14 @@ def _syntax_problem(error: yaml.MarkedYAMLError, filename: str) -> Problem:
             message = f"bad indentation: this line does not line up with the keys of the mapping that starts at {where}"
     elif match := re.fullmatch(r"expected ',' or '([\]}])', but got (.*)", problem):
         opener = "[" if match[1] == "]" else "{"
-        message = f"the '{opener}' at {where} is not closed: expected ',' or '{match[1]}', found {_token(match[2])}"
+        found = match[2].strip("'")
+        same_line = mark is not None and error.context_mark is not None and mark.line == error.context_mark.line
+        if found == ":" and same_line:  # on a later line, more likely a bracket left open
+            message = f"unexpected ':' inside the '{opener}' at {where} (a value that contains ': ' must be quoted)"
+        elif found in ("]", "}"):
+            message = f"a '{found}' closes the '{opener}' at {where}: expected ',' or '{match[1]}'"
+        else:
+            message = f"the '{opener}' at {where} is not closed: expected ',' or '{match[1]}', found {_token(match[2])}"
     elif match := re.fullmatch(r"expected the node content, but found (.*)", problem):
         message = f"expected a value, found {_token(match[1])}"
     elif match := re.fullmatch(r"expected '<document start>', but found (.*)", problem):
@@ -372,6 +580,8 @@ def _syntax_problem(error: yaml.MarkedYAMLError, filename: str) -> Problem:
         message = problem
     elif context == "expected a single document in the stream":
         message = "the file holds more than one YAML document ('---'); expected exactly one"
+    elif match := re.fullmatch(r"found duplicate anchor '(.*)'; first occurrence", context):
+        message = f"the anchor '&{match[1]}' is defined twice (first at {where}); give each anchor its own name"
     elif match := re.fullmatch(r"found undefined alias '(.*)'", problem):
         message = f"unknown alias '*{match[1]}': no anchor '&{match[1]}' is defined before it"
     elif match := re.fullmatch(r"could not determine a constructor for the tag '(.*)'", problem):
@@ -669,9 +879,29 @@ def validation_problems(
         _Error(e["type"], tuple(e["loc"]), e["msg"], e.get("input"), dict(e.get("ctx") or {}))
         for e in error.errors(include_url=False)
     ]
-    problems = [_problem(document, e, model) for e in _condense(document, errors)]
-    unique = list(dict.fromkeys(problems))
-    return sorted(unique, key=lambda problem: (problem.line, problem.column))
+    # one problem per place and message: a faulty value used through aliases is reported once
+    places: dict[tuple[int, int, str], list[str]] = {}
+    for path, line, column, message in (_problem(document, e, model) for e in _condense(document, errors)):
+        paths = places.setdefault((line, column, message), [])
+        if path not in paths:
+            paths.append(path)
+    problems = []
+    for (line, column, message), paths in places.items():
+        text = f"{paths[0]}: {message}" if paths[0] else message
+        if len(paths) > 1:
+            others = len(paths) - 1
+            text += f" (and at {others:,} other path{'s' * (others > 1)} that use this value through aliases)"
+        problems.append(Problem(document.filename, line, column, text))
+    return sorted(problems, key=lambda problem: (problem.line, problem.column))
+
+
+class _Located(NamedTuple):
+    """A reworded error: the dotted path it names in the document, where it is, and what it says."""
+
+    path: str
+    line: int
+    column: int
+    message: str
 
 
 def _in_document(document: YamlDocument, error: _Error) -> set[int]:
@@ -752,7 +982,7 @@ def _describe(value: Any) -> str:
     return text if len(text) <= 60 else f"{text[:56]}...{text[-1]}"
 
 
-def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseModel] | None) -> Problem:
+def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseModel] | None) -> _Located:
     """The located, reworded problem for one error."""
     loc = error.loc
     key = False
@@ -811,13 +1041,13 @@ def _problem(document: YamlDocument, error: _Error, model: type[pydantic.BaseMod
     if inner is not None:
         (line, column), hint = inner
         message += hint
-    return Problem(document.filename, line, column, f"{path}: {message}" if path else message)
+    return _Located(path, line, column, message)
 
 
 def _inner_position(document: YamlDocument, loc: Loc, error: _Error) -> tuple[tuple[int, int], str] | None:
     """For an error raised while parsing a text value (its context carries the ``line`` and
     ``column`` of the fault within the text): that fault's position in the file, and a hint
-    when YAML cut the value short at a comma inside ``{...}`` or ``[...]``."""
+    when the fault is at the end of the value because YAML cut it short at a ',' in ``{...}``."""
     line, column = error.ctx.get("line"), error.ctx.get("column")
     if not isinstance(line, int) or not isinstance(column, int):
         return None
@@ -826,7 +1056,9 @@ def _inner_position(document: YamlDocument, loc: Loc, error: _Error) -> tuple[tu
     if not isinstance(node, yaml.ScalarNode):
         return None
     hint = ""
-    if node.style is None and "end of the text" in str(error.ctx.get("message", "")) and _in_flow(document, node):
+    lines = node.value.split("\n")
+    at_end = line >= len(lines) and column > len(lines[-1])
+    if node.style is None and at_end and _character_after(node) == ",":
         hint = " (a ',' inside {...} or [...] ends the value in YAML: put the value in quotes)"
     return scalar_position(node, line, column), hint
 
@@ -843,25 +1075,15 @@ def _key_node(document: YamlDocument, loc: Loc) -> yaml.Node | None:
     return None
 
 
-def _in_flow(document: YamlDocument, node: yaml.Node) -> bool:
-    """True when ``node`` sits inside a flow collection (``{...}`` or ``[...]``)."""
-
-    def search(current: yaml.Node, inside: bool) -> bool | None:
-        if current is node:
-            return inside
-        children: list[yaml.Node] = []
-        if isinstance(current, yaml.MappingNode):
-            children = [child for pair in current.value for child in pair]
-        elif isinstance(current, yaml.SequenceNode):
-            children = list(current.value)
-        flow = inside or bool(getattr(current, "flow_style", False))
-        for child in children:
-            found = search(child, flow)
-            if found is not None:
-                return found
-        return None
-
-    return bool(search(document.root, False))
+def _character_after(node: yaml.Node) -> str:
+    """The first character after ``node`` in the source, past spaces and tabs ("" at the end)."""
+    mark = node.end_mark
+    if mark is None or mark.buffer is None or mark.pointer is None:
+        return ""
+    index = mark.pointer
+    while index < len(mark.buffer) and mark.buffer[index] in " \t":
+        index += 1
+    return mark.buffer[index : index + 1].strip("\0")
 
 
 # --------------------------------------------------------------------------------------------------
