@@ -249,7 +249,7 @@ def test_any_text_parses_or_raises_a_located_syntax_error(text: str, parse: Call
     try:
         parse(text)
     except PredictorSyntaxError as error:
-        assert 1 <= error.line <= text.count("\n") + 1
+        assert 1 <= error.line <= len((text + "x").splitlines())  # lines as str.splitlines counts them, \r too
         assert error.column >= 1
         assert error.context()  # the caret can always be drawn
 
