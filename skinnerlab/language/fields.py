@@ -13,6 +13,7 @@ parameters hold (steps, trials, windows, seeds), bounded by the language's ``MAX
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import lru_cache
 from typing import Annotated, Any
 
 from pydantic import Field, PlainSerializer, PlainValidator, WithJsonSchema
@@ -52,7 +53,33 @@ Count = Annotated[int, Field(gt=0, le=MAX_INTEGER)]
 NonNegativeCount = Annotated[int, Field(ge=0, le=MAX_INTEGER)]
 
 
+PARSE_CACHE_SIZE = 4096
+"""Texts each field type remembers the parse of (or the syntax error of): a protocol that repeats one
+expression through YAML aliases thousands of times is parsed, and its error worded, once."""
+
+
+def _remembered(parse: Callable[[str], Any]) -> Callable[[str], Any]:
+    """``parse`` with its results and its syntax errors remembered by text (the values are immutable)."""
+
+    @lru_cache(maxsize=PARSE_CACHE_SIZE)
+    def outcome(text: str) -> tuple[bool, Any]:
+        try:
+            return True, parse(text)
+        except PredictorSyntaxError as error:
+            return False, error
+
+    def remembered(text: str) -> Any:
+        parsed, value = outcome(text)
+        if not parsed:  # a fresh error each time: re-raising one object would grow its traceback
+            raise PredictorSyntaxError(value.message, value.text, value.line, value.column)
+        return value
+
+    return remembered
+
+
 def _parsed_by(parse: Callable[[str], Any], what: str, numbers: bool = False) -> PlainValidator:
+    parse = _remembered(parse)
+
     def validate(value: object) -> Any:
         if numbers and isinstance(value, int) and not isinstance(value, bool):
             value = str(value)
