@@ -4,7 +4,9 @@
 runs each seed in a worker process (``run_protocol``, so each trace is byte-identical to a single
 run's), one trace per seed in ``runs/<protocol>[-<subject>]/seed<N>.mcap``. A seed that fails is
 recorded and the others go on; a seed whose trace is already complete is skipped, so a batch that
-was interrupted or killed resumes where it stopped when run again.
+was interrupted or killed resumes where it stopped when run again. A file in a seed's place that is
+not a skinnerlab trace (a directory, a link, anyone's other file) fails that seed and is left as
+it is, with or without ``force``.
 
 Workers are spawned (not forked), so a script that calls ``run_batch`` with more than one job
 needs the usual ``if __name__ == "__main__":`` guard around it.
@@ -26,9 +28,11 @@ from types import FrameType
 from typing import Literal
 
 from skinnerlab.errors import SkinnerlabError, TraceError
+from skinnerlab.outputs import PARTIAL_SUFFIX, check_output
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, read_protocol
 from skinnerlab.run import DEFAULT_RUNS, StageFigures, _subject_override, run_protocol, trace_metadata
 from skinnerlab.trace import Trace, read_trace
+from skinnerlab.trace.ownership import is_skinnerlab_trace
 
 __all__ = [
     "BatchError",
@@ -50,9 +54,6 @@ Status = Literal["done", "skipped", "failed"]
 
 SEEDS_FORM = "expected seeds such as 1..20, 3, 1,4,7 or 1..5,9 (ranges A..B include both ends, A <= B)"
 """What ``parse_seeds`` accepts, quoted in its errors."""
-
-PARTIAL_SUFFIX = ".partial"
-"""A seed's trace is written under ``seed<N>.mcap.partial`` and renamed when the run has finished."""
 
 
 class BatchError(SkinnerlabError):
@@ -203,23 +204,16 @@ def run_seed(
     out: str,
     max_steps: int | None,
 ) -> SeedFigures:
-    """Run one seed (the worker of a batch): write ``out.partial``, rename it to ``out`` when finished.
+    """Run one seed (the worker of a batch): its trace is written as ``out.partial`` and renamed to
+    ``out`` when finished, replacing only an older trace (``run_protocol`` does both).
 
-    Takes only plain values, so it runs in a spawned process; Ctrl-C ends the run, removes the
+    Takes only plain values, so it runs in a spawned process; Ctrl-C ends the run, leaves no
     partial file and raises KeyboardInterrupt.
     """
     loaded = read_protocol(text, filename, _extra_overrides(subject, overrides))
-    final = Path(out)
-    partial = final.with_name(final.name + PARTIAL_SUFFIX)
-    try:
-        result = run_protocol(loaded, seed=seed, out=partial, force=True, max_steps=max_steps)
-    except BaseException:
-        _discard(partial)
-        raise
+    result = run_protocol(loaded, seed=seed, out=out, force=True, max_steps=max_steps, keep_interrupted=False)
     if result.reason == "interrupted":  # the engine ends the run on Ctrl-C; the batch must stop too
-        _discard(partial)
         raise KeyboardInterrupt
-    partial.replace(final)
     return SeedFigures(seed, result.reason, result.steps, tuple(result.stages))
 
 
@@ -268,16 +262,30 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _refusal(path: Path, loaded: LoadedProtocol) -> str | None:
+    """Why a seed's trace cannot go to ``path`` (something not a trace of ours is there), or None."""
+    try:
+        inputs = [(Path(loaded.filename), "the protocol file")]
+        check_output(path, force=True, what="a trace", ours=is_skinnerlab_trace, inputs=inputs, error=TraceError)
+    except TraceError as error:
+        return str(error)
+    return None
+
+
 def _existing(
     path: Path, loaded: LoadedProtocol, seed: int, max_steps: int | None
-) -> tuple[Literal["run", "skip", "stale"], SeedFigures | str | None]:
-    """Whether a seed's trace from an earlier batch is complete (skip it), to be re-run, or from other settings."""
-    if not path.is_file():
+) -> tuple[Literal["run", "skip", "stale", "refuse"], SeedFigures | str | None]:
+    """Whether a seed's trace from an earlier batch is complete (skip it), to be re-run, from other
+    settings, or whether what is in its place is not a trace of ours (refuse: it is never replaced)."""
+    refusal = _refusal(path, loaded)
+    if refusal is not None:
+        return "refuse", refusal
+    if not path.exists():
         return "run", None
     try:
         trace = read_trace(path)
     except TraceError:
-        return "run", None  # not a trace at all: replace it
+        return "run", None  # ours, but too damaged to read: run it again
     if not trace.complete or trace.run is None or trace.run.reason == "interrupted":
         return "run", None  # cut short by a killed or interrupted run
     expected = trace_metadata(loaded, seed, max_steps)["run"]
@@ -329,6 +337,8 @@ def run_batch(
         raise BatchError(f"{directory} is a file, not a directory for the traces; choose another --out") from None
     except OSError as error:
         raise BatchError(f"cannot make the directory {directory}: {error.strerror or error}") from None
+    if not os.access(directory, os.W_OK | os.X_OK):
+        raise BatchError(f"cannot write the traces in {directory}: permission denied; choose another --out")
     result = BatchResult(model.name, model.subject.kind, directory, seeds)
 
     def settle(outcome: SeedOutcome) -> None:
@@ -353,11 +363,15 @@ def run_batch(
         todo: list[int] = []
         for seed in seeds:
             path = directory / trace_name(seed)
-            verdict, found = ("run", None) if force else _existing(path, loaded, seed, max_steps)
+            if force:  # every seed runs again, but a file that is not a trace of ours is still refused
+                refusal = _refusal(path, loaded)
+                verdict, found = ("run", None) if refusal is None else ("refuse", refusal)
+            else:
+                verdict, found = _existing(path, loaded, seed, max_steps)
             if verdict == "skip":
                 assert isinstance(found, SeedFigures)
                 settle(SeedOutcome(seed, "skipped", path, found))
-            elif verdict == "stale":
+            elif verdict in ("stale", "refuse"):
                 settle(SeedOutcome(seed, "failed", path, error=str(found)))
             else:
                 todo.append(seed)

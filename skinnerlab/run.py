@@ -4,11 +4,21 @@
 subject (or another), writes a self-describing MCAP trace (the protocol file and the resolved
 settings attached, seed, subject and versions as metadata), and returns each stage's figures.
 This is the layer that does the I/O around the pure engine.
+
+The trace is written as ``NAME.partial`` beside its target and renamed over it when the run has
+ended (a Ctrl-C ends a run too, keeping every step so far), so a run that fails leaves an older
+trace as it was. An existing target is replaced only with ``force`` and only if it is a
+skinnerlab trace; never the protocol file itself. The trace records the protocol by file name
+and SHA-256 of its text, not by the path it was given, so the same protocol text and seed give
+the same bytes from any directory.
 """
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
 import json
+import os
 import platform
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -16,15 +26,24 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from skinnerlab.engine import ListSink, NullSink, RecordSink, simulate
-from skinnerlab.errors import SkinnerlabError, did_you_mean
+from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.outputs import check_output, clear_partial, partial_path
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override
 from skinnerlab.protocol.model import Protocol
 from skinnerlab.records import PredictorRecord, Record, StageRecord, StepRecord
 from skinnerlab.subjects import SUBJECT_KINDS, UnavailableSubjectError
+from skinnerlab.trace.ownership import TRACE_FORMAT, is_skinnerlab_trace
 
-__all__ = ["TRACE_FORMAT", "RunResult", "StageFigures", "default_trace_path", "run_protocol", "trace_metadata"]
+__all__ = [
+    "TRACE_FORMAT",
+    "RunResult",
+    "StageFigures",
+    "applied_max_steps",
+    "default_trace_path",
+    "run_protocol",
+    "trace_metadata",
+]
 
-TRACE_FORMAT = "skinnerlab-trace/1"
 DEFAULT_RUNS = Path("runs")
 
 
@@ -93,22 +112,38 @@ def _versions() -> dict[str, str]:
     return found
 
 
+def applied_max_steps(protocol: Protocol, max_steps: int | None) -> int | None:
+    """The step limit a run applies: the caller's ``max_steps`` when given (even above the
+    protocol's: it is the user's explicit request), else the protocol's ``max_steps`` (a default)."""
+    if max_steps is None:
+        return protocol.max_steps
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise SkinnerlabError(f"max_steps is a whole number ≥ 1, not {max_steps!r}")
+    return max_steps
+
+
 def trace_metadata(loaded: LoadedProtocol, seed: int, max_steps: int | None) -> dict[str, dict[str, str]]:
-    """The metadata records of a trace: the run's settings and the package versions (no clock time,
-    so the same protocol and seed give a byte-identical file)."""
+    """The metadata records of a trace: the run's settings and the package versions.
+
+    No clock time and no directory: the protocol is named by its file name and the SHA-256 of its
+    text, so the same protocol and seed give a byte-identical file wherever it was run from.
+    ``max_steps`` is the caller's request; the record holds the limit that applied.
+    """
     protocol = loaded.protocol
     devices = {name: device.initial_state for name, device in protocol.box.devices.items()}
+    limit = applied_max_steps(protocol, max_steps)
     return {
         "run": {
             "format": TRACE_FORMAT,
             "protocol": protocol.name,
             "title": protocol.title,
-            "protocol_file": loaded.filename,
+            "protocol_file": Path(loaded.filename).name,
+            "protocol_sha256": hashlib.sha256(loaded.text.encode("utf-8")).hexdigest(),
             "seed": str(seed),
             "subject": protocol.subject.kind,
             "parameters": protocol.subject.model_dump_json(),
             "overrides": json.dumps([str(o) for o in loaded.overrides]),
-            "max_steps": "" if max_steps is None else str(max_steps),
+            "max_steps": "" if limit is None else str(limit),
             "clock": "virtual: one step is one second of log time",
             "devices_initial": json.dumps(devices),
         },
@@ -141,12 +176,18 @@ def run_protocol(
     runs: str | Path = DEFAULT_RUNS,
     progress: Callable[[Record], None] | None = None,
     keep_records: bool = False,
+    keep_interrupted: bool = True,
 ) -> RunResult:
     """Run a protocol file (or an already loaded protocol) and write its trace.
 
     ``subject`` replaces the protocol's subject by kind (``random``, ``script``, ``skinnerbot``,
-    ``predictors``) before ``overrides`` (``"subject.exploration=0.2"``) are applied. The trace goes
-    to ``out``, or ``runs/<protocol>-seed<seed>.mcap``; an existing file is kept unless ``force``.
+    ``predictors``) before ``overrides`` (``"subject.exploration=0.2"``) are applied. ``max_steps``
+    replaces the protocol's own limit, up or down. The trace goes to ``out``, or
+    ``runs/<protocol>-seed<seed>.mcap``: written as ``NAME.partial`` and renamed when the run ends,
+    so a run that raises leaves no trace and any older one untouched. An existing file is
+    replaced only with ``force`` and only if it is a skinnerlab trace (never the protocol file).
+    A run ended by Ctrl-C keeps its trace of the steps so far, unless ``keep_interrupted`` is
+    false (a batch runs that seed again instead).
     """
     extra: list[Override] = [_subject_override(subject)] if subject is not None else []
     extra.extend(parse_override(o) if isinstance(o, str) else o for o in overrides)
@@ -160,27 +201,41 @@ def run_protocol(
         loaded = load_protocol(protocol, extra)
     model = loaded.protocol
     seed = model.seed if seed is None else seed
-    if not isinstance(seed, int) or seed < 0:
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise SkinnerlabError(f"a seed is a whole number ≥ 0, not {seed!r}")
+    limit = applied_max_steps(model, max_steps)
     records = ListSink() if keep_records else None
     path: Path | None = None
     if trace:
         from skinnerlab.trace import TraceWriter  # the only layer that knows MCAP
 
         path = Path(out) if out is not None else default_trace_path(model, seed, subject is not None, Path(runs))
+        inputs = [(Path(loaded.filename), "the protocol file")]
+        check_output(path, force=force, what="a trace", ours=is_skinnerlab_trace, inputs=inputs, error=TraceError)
+        partial = partial_path(path)
+        try:
+            clear_partial(partial, is_skinnerlab_trace, TraceError)
+        except OSError as error:
+            raise TraceError(f"cannot write {partial}: {error.strerror or error}") from None
         attachments = [
             ("protocol.yaml", "application/yaml", loaded.text.encode("utf-8")),
             ("protocol.resolved.json", "application/json", model.model_dump_json(indent=2).encode("utf-8")),
         ]
-        writer = TraceWriter(
-            path, metadata=trace_metadata(loaded, seed, max_steps), attachments=attachments, overwrite=force
-        )
-        with writer:
-            tally = _Tally(_Both(writer, records) if records is not None else writer, progress)
-            ending = simulate(model, tally, seed=seed, max_steps=max_steps)
+        writer = TraceWriter(partial, metadata=trace_metadata(loaded, seed, max_steps), attachments=attachments)
+        try:
+            with writer:
+                tally = _Tally(_Both(writer, records) if records is not None else writer, progress)
+                ending = simulate(model, tally, seed=seed, max_steps=limit)
+        except BaseException:
+            _discard(partial)
+            raise
+        if ending.reason == "interrupted" and not keep_interrupted:
+            _discard(partial)
+        else:
+            _commit(partial, path, force)
     else:
         tally = _Tally(records if records is not None else NullSink(), progress)
-        ending = simulate(model, tally, seed=seed, max_steps=max_steps)
+        ending = simulate(model, tally, seed=seed, max_steps=limit)
     stages = [
         StageFigures(record, tally.created.get(record.stage, 0), tally.deleted.get(record.stage, 0))
         for record in ending.stages
@@ -195,6 +250,23 @@ def run_protocol(
         path,
         records.records if records is not None else None,
     )
+
+
+def _discard(partial: Path) -> None:
+    """Remove a run's partial trace (the run failed or is not to be kept)."""
+    with contextlib.suppress(OSError):
+        partial.unlink(missing_ok=True)
+
+
+def _commit(partial: Path, path: Path, force: bool) -> None:
+    """Rename the finished partial trace over ``path``, checking again what is there now (the run took time)."""
+    try:
+        check_output(path, force=force, what="a trace", ours=is_skinnerlab_trace, error=TraceError)
+        os.replace(partial, path)
+    except TraceError as error:
+        raise TraceError(f"{error} (it appeared during the run; this run's trace is kept as {partial})") from None
+    except OSError as error:
+        raise TraceError(f"cannot rename {partial} to {path}: {error.strerror or error}") from None
 
 
 class _Both:

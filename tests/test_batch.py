@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 import skinnerlab.batch as batch_module
+import skinnerlab.run as run_module
 from skinnerlab.batch import (
     BatchError,
     BatchInterruptedError,
@@ -229,15 +230,15 @@ def test_ctrl_c_in_the_middle_of_a_run_stops_the_batch_and_leaves_no_trace_of_th
 
 
 def test_a_run_the_engine_ended_on_ctrl_c_stops_the_batch(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    real = batch_module.run_protocol
+    real = run_module.simulate
 
-    def interrupted_at_seed_2(loaded, *, seed, out, **options):  # type: ignore[no-untyped-def]
-        result = real(loaded, seed=seed, out=out, **options)
+    def interrupted_at_seed_2(protocol, sink, *, seed, **options):  # type: ignore[no-untyped-def]
+        ending = real(protocol, sink, seed=seed, **options)
         if seed == 2:  # as the engine ends a run on Ctrl-C: a complete trace that says "interrupted"
-            result.reason = "interrupted"
-        return result
+            ending.reason = "interrupted"
+        return ending
 
-    monkeypatch.setattr(batch_module, "run_protocol", interrupted_at_seed_2)
+    monkeypatch.setattr(run_module, "simulate", interrupted_at_seed_2)
     with pytest.raises(BatchInterruptedError, match="interrupted after 1 of 3 seeds"):
         run_batch(MAGAZINE, [1, 2, 3], subject="random", max_steps=100, out=tmp_path, jobs=1)
     assert _traces(tmp_path) == ["seed1.mcap"]

@@ -61,16 +61,15 @@ def simulate(
 ) -> RunEnding:
     """Run ``protocol`` with ``subject`` (default: the protocol's) and send every record to ``sink``.
 
-    Ends when the last stage ends, at ``max_steps`` (or the protocol's limit), when a script runs
-    out, or on Ctrl-C; in every case the open trial and stage are closed and a RunRecord written,
-    so the trace is complete.
+    Ends when the last stage ends, at ``max_steps`` (which replaces the protocol's limit, up or
+    down; without it, at the protocol's), when a script runs out, or on Ctrl-C; in every case the
+    open trial and stage are closed and a RunRecord written, so the trace is complete.
     """
     box = BoxSimulator(protocol.box)
     trainer = Trainer(protocol, generator(seed, "box"))
     if subject is None:
         subject = create_subject(protocol.subject, subject_context(protocol.box), generator(seed, "subject"))
-    limits = [limit for limit in (max_steps, protocol.max_steps) if limit is not None]
-    limit = min(limits) if limits else None
+    limit = max_steps if max_steps is not None else protocol.max_steps  # the caller's request wins
     primary = box.primary_reinforcers
     situation = box.situation
     write = sink.write

@@ -17,7 +17,9 @@ from mcap.well_known import MessageEncoding, SchemaEncoding
 from mcap.writer import CompressionType, Writer
 
 from skinnerlab.errors import TraceError
+from skinnerlab.outputs import check_output
 from skinnerlab.records import RECORD_TYPES, Record
+from skinnerlab.trace.ownership import written_by_skinnerlab
 
 __all__ = ["NS_PER_STEP", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
 
@@ -190,7 +192,12 @@ class _DirectFile:
 
 
 def _open(path: Path, overwrite: bool) -> _DirectFile:
-    """Open ``path`` for writing, creating its directory; exclusively unless ``overwrite``."""
+    """Open ``path`` for writing, creating its directory; exclusively unless ``overwrite``.
+
+    Only a file this writer wrote is ever overwritten (see :mod:`skinnerlab.trace.ownership`); any
+    other file, a link, a directory or a device is refused whatever ``overwrite`` says.
+    """
+    check_output(path, force=overwrite, what="an MCAP trace", ours=written_by_skinnerlab, error=TraceError)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         return _DirectFile(path.open("wb" if overwrite else "xb", buffering=0))

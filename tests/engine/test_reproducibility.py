@@ -105,10 +105,10 @@ def test_max_steps_ends_the_run_with_closed_records() -> None:
     _check_closed(records, "max_steps", 777)
 
 
-def test_the_protocols_max_steps_and_the_callers_the_smaller_wins() -> None:
+def test_the_callers_max_steps_replaces_the_protocols_up_or_down() -> None:
     protocol = random_dmts().model_copy(update={"max_steps": 300})
     _check_closed(run(protocol, seed=3), "max_steps", 300)
-    _check_closed(run(protocol, seed=3, max_steps=1000), "max_steps", 300)
+    _check_closed(run(protocol, seed=3, max_steps=1000), "max_steps", 1000)
     _check_closed(run(protocol, seed=3, max_steps=200), "max_steps", 200)
 
 
