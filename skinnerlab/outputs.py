@@ -36,10 +36,21 @@ def check_not_input(
     path: Path, inputs: Iterable[tuple[Path, str]], error: type[SkinnerlabError] = SkinnerlabError
 ) -> None:
     """Refuse an output that is one of the command's inputs, e.g. ``(protocol, "the protocol file")``."""
+    where = _reached(path)
     for source, role in inputs:
+        same = os.path.realpath(where) == os.path.realpath(source)
         with contextlib.suppress(OSError):
-            if os.path.samefile(path, source):
-                raise error(f"{path} is {role} of this command; write the output to another file (--out)")
+            same = same or os.path.samefile(where, source)  # hard links too
+        if same:
+            raise error(f"{path} is {role} of this command; write the output to another file (--out)")
+
+
+def _reached(path: Path) -> Path:
+    """The file that writing ``path`` reaches: itself, or when its directory is still to be made
+    (``new/../notes.txt``), the same name in the directory it will resolve to."""
+    if path.parent.exists():
+        return path
+    return Path(os.path.realpath(path.parent)) / path.name
 
 
 def check_output(
@@ -58,7 +69,7 @@ def check_output(
     """
     check_not_input(path, inputs, error)
     try:
-        found = path.lstat()
+        found = _reached(path).lstat()
     except FileNotFoundError:
         return
     except OSError as problem:

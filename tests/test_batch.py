@@ -310,3 +310,68 @@ def test_an_output_path_that_is_a_file_is_an_error(tmp_path: Path) -> None:
     (tmp_path / "file").write_text("")
     with pytest.raises(BatchError, match="is a file, not a directory"):
         run_batch(MAGAZINE, [0], out=tmp_path / "file", subject="random", max_steps=10)
+
+
+# --- what is in a seed's place (issue 10, items 1 and 3) ------------------------------------------
+
+
+@pytest.mark.parametrize("force", [False, True])
+def test_a_file_in_a_seeds_place_that_is_not_a_trace_is_never_replaced(tmp_path: Path, force: bool) -> None:
+    notes = tmp_path / "seed1.mcap"
+    notes.write_bytes(b"not a trace: someone's notes\n")
+    (tmp_path / "seed3.mcap").mkdir()  # a directory where seed 3's trace goes
+    elsewhere = tmp_path.parent / f"{tmp_path.name}-elsewhere.txt"
+    elsewhere.write_text("kept\n")
+    (tmp_path / "seed2.mcap").symlink_to(elsewhere)
+    result = run_batch(MAGAZINE, [0, 1, 2, 3], subject="random", max_steps=100, out=tmp_path, jobs=2, force=force)
+    assert result.done == [0] and result.failed == [1, 2, 3]
+    assert "seed1.mcap exists and is not a trace written by skinnerlab; it is never replaced" in (
+        result.outcomes[1].error or ""
+    )
+    assert "seed2.mcap is a symbolic link" in (result.outcomes[2].error or "")
+    assert "seed3.mcap is a directory" in (result.outcomes[3].error or "")
+    assert notes.read_bytes() == b"not a trace: someone's notes\n" and elsewhere.read_text() == "kept\n"
+    assert _traces(tmp_path) == ["seed0.mcap", "seed1.mcap", "seed2.mcap", "seed3.mcap"]  # no .partial
+    assert (tmp_path / "seed3.mcap").is_dir() and not any((tmp_path / "seed3.mcap").iterdir())
+
+
+def test_the_protocol_file_is_never_a_seeds_trace(tmp_path: Path) -> None:
+    protocol = tmp_path / "seed0.mcap"
+    protocol.write_text(Path(MAGAZINE).read_text())
+    result = run_batch(protocol, [0, 1], subject="random", max_steps=50, out=tmp_path, jobs=1, force=True)
+    assert result.failed == [0] and "is the protocol file of this command" in (result.outcomes[0].error or "")
+    assert protocol.read_text() == Path(MAGAZINE).read_text()
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write in a read-only directory")
+def test_a_read_only_directory_fails_before_any_seed_runs(tmp_path: Path) -> None:
+    out = tmp_path / "runs"
+    out.mkdir()
+    out.chmod(0o555)
+    try:
+        with pytest.raises(BatchError, match="permission denied"):
+            run_batch(MAGAZINE, [0], subject="random", max_steps=10, out=out)
+    finally:
+        out.chmod(0o755)
+
+
+def test_max_steps_above_the_protocols_applies_and_resumes(tmp_path: Path) -> None:
+    settings = {"subject": "random", "overrides": ["max_steps=60"], "max_steps": 150, "out": tmp_path, "jobs": 1}
+    first = run_batch(MAGAZINE, [0], **settings)  # type: ignore[arg-type]
+    trace = read_trace(tmp_path / "seed0.mcap")
+    assert trace.run is not None and trace.run.steps == 150 and trace.run_metadata["max_steps"] == "150"
+    assert run_batch(MAGAZINE, [0], **settings).skipped == [0] and first.done == [0]  # type: ignore[arg-type]
+
+
+def test_a_batch_resumes_when_the_protocol_is_given_from_elsewhere(tmp_path: Path) -> None:
+    """The traces name the protocol by file name and content hash, so a copy elsewhere resumes the batch."""
+    copy = tmp_path / "copy" / "magazine.yaml"
+    copy.parent.mkdir()
+    copy.write_text(Path(MAGAZINE).read_text())
+    out = tmp_path / "runs"
+    run_batch(MAGAZINE, [0, 1], subject="random", max_steps=80, out=out, jobs=1)
+    again = run_batch(copy, [0, 1, 2], subject="random", max_steps=80, out=out, jobs=1)
+    assert again.skipped == [0, 1] and again.done == [2]
+    single = tmp_path / "single.mcap"
+    run_protocol(copy, seed=2, subject="random", max_steps=80, out=single)
+    assert single.read_bytes() == (out / "seed2.mcap").read_bytes()

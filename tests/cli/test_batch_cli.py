@@ -135,3 +135,16 @@ def test_an_interrupted_batch_exits_130_with_how_to_resume(
     assert result.exit_code == 130
     assert "error: interrupted after 2 of 5 seeds; run the same command again to resume" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_a_directory_or_a_non_trace_in_a_seeds_place_is_named_and_kept(runner: CliRunner, in_tmp: Path) -> None:
+    out = in_tmp / "traces"
+    (out / "seed3.mcap").mkdir(parents=True)
+    (out / "seed1.mcap").write_text("notes\n")
+    result = runner.invoke(app, ["batch", MAGAZINE, "--seeds", "1..3", "--out", str(out), "--force", *SHORT])
+    assert result.exit_code == 1
+    assert f"seed 3 failed: {out / 'seed3.mcap'} is a directory" in result.stderr
+    assert f"seed 1 failed: {out / 'seed1.mcap'} exists and is not a trace written by skinnerlab" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert sorted(path.name for path in out.iterdir()) == ["seed1.mcap", "seed2.mcap", "seed3.mcap"]
+    assert (out / "seed1.mcap").read_text() == "notes\n" and read_trace(out / "seed2.mcap").complete
