@@ -4,14 +4,22 @@ Pure functions of traces (or of nothing but numbers, for Figure 2) and a target 
 suffix picks the format. They draw on a bare :class:`matplotlib.figure.Figure` with the Agg
 canvas, never pyplot's global state, so they work headless, in threads and inside notebooks
 without changing the backend. Each returns the figure it saved, for tests and restyling.
+
+Every image is marked as skinnerlab's (PNG text ``Software: skinnerlab <version>``, the SVG's
+creator in its metadata), so an existing plot is recognised from its first bytes: only such a
+plot is replaced, and only with ``force``; any other file, or one of the plot's own input traces,
+is refused. The image is written beside its target as ``NAME.partial`` and renamed when whole.
 """
 
 from __future__ import annotations
 
 import json
+import re
+import stat
 import statistics
+import struct
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from matplotlib import rc_context
@@ -21,7 +29,9 @@ from matplotlib.figure import Figure
 from matplotlib.path import Path as Path_
 from matplotlib.transforms import blended_transform_factory
 
+from skinnerlab import __version__
 from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.outputs import check_output, write_replacing
 from skinnerlab.records import TrialRecord
 from skinnerlab.subjects.skinnerbot.merit import demerit, merit
 from skinnerlab.trace.reader import Trace
@@ -29,8 +39,12 @@ from skinnerlab.trace.tables import accuracy
 
 __all__ = [
     "FORMATS",
+    "PLOT_PREFIX_LIMIT",
+    "SOFTWARE_PREFIX",
+    "check_plot_target",
     "cumulative_record",
     "default_response",
+    "is_skinnerlab_plot",
     "learning_curve",
     "live_predictors",
     "merit_demerit",
@@ -40,6 +54,16 @@ __all__ = [
 
 FORMATS = {".png": "png", ".svg": "svg"}
 """The file suffixes the plots can be written as, and matplotlib's name for each format."""
+
+SOFTWARE_PREFIX = "skinnerlab "
+"""How the software named in every plot's metadata begins: ``skinnerlab <version>``."""
+
+PLOT_PREFIX_LIMIT = 64 * 1024
+"""At most this many bytes from the start of a file are read to tell whether it is a plot of ours."""
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_PNG_CHUNK = struct.Struct(">I4s")
+_SVG_CREATOR = re.compile(r"<dc:creator>\s*<cc:Agent>\s*<dc:title>" + re.escape(SOFTWARE_PREFIX))
 
 _SEEDS = "#6a8fbf"
 _MEDIAN = "#143d73"
@@ -68,18 +92,75 @@ def _figure(width: float = 8.0, height: float = 4.5) -> tuple[Figure, Axes]:
     return figure, axes
 
 
-def _save(figure: Figure, path: Path | str) -> Figure:
-    """Write the figure to ``path`` (parent directories made), in the format of its suffix."""
+def is_skinnerlab_plot(path: Path | str) -> bool:
+    """Whether ``path`` is a PNG or SVG file this module drew, told from its first bytes (at most
+    :data:`PLOT_PREFIX_LIMIT`); a FIFO or device is never opened."""
     path = Path(path)
+    try:
+        if not stat.S_ISREG(path.stat().st_mode):
+            return False
+        with path.open("rb") as stream:
+            head = stream.read(PLOT_PREFIX_LIMIT)
+    except OSError:
+        return False
+    if head.startswith(_PNG_SIGNATURE):
+        return _png_software(head).startswith(SOFTWARE_PREFIX)
+    if head.startswith(b"<?xml"):
+        metadata = head.split(b"</metadata>", 1)[0].decode("utf-8", errors="replace")
+        return "<svg" in metadata and _SVG_CREATOR.search(metadata) is not None
+    return False
+
+
+def _png_software(head: bytes) -> str:
+    """The ``Software`` text of a PNG, from the chunks before its image data in ``head`` ("" if none)."""
+    offset = len(_PNG_SIGNATURE)
+    while offset + _PNG_CHUNK.size <= len(head):
+        length, kind = _PNG_CHUNK.unpack_from(head, offset)
+        body = head[offset + _PNG_CHUNK.size : offset + _PNG_CHUNK.size + length]
+        if kind == b"IDAT" or len(body) < length:
+            break
+        if kind == b"tEXt":
+            keyword, _, text = body.partition(b"\x00")
+            if keyword == b"Software":
+                return text.decode("latin-1")
+        offset += _PNG_CHUNK.size + length + 4  # the chunk's CRC
+    return ""
+
+
+def check_plot_target(path: Path | str, *, force: bool = False, inputs: Iterable[Path] = ()) -> Path:
+    """Refuse a plot file before anything is drawn: a suffix we cannot write, one of the ``inputs``
+    (the traces plotted), or an existing file that is not a plot of ours (or is, without ``force``)."""
+    path = Path(path)
+    plot_format(path)
+    check_output(
+        path, force=force, what="a plot", ours=is_skinnerlab_plot, inputs=[(p, "an input trace") for p in inputs]
+    )
+    return path
+
+
+def _save(figure: Figure, path: Path, *, force: bool, inputs: Iterable[Path] = ()) -> Figure:
+    """Write the figure to ``path`` (parent directories made), in the format of its suffix, marked as ours."""
+    check_plot_target(path, force=force, inputs=inputs)  # again: drawing took time
     kind = plot_format(path)
-    metadata = {"Date": None} if kind == "svg" else {}  # no clock time: the same trace gives the same file
+    software = f"{SOFTWARE_PREFIX}{__version__}"
+    # no clock time: the same trace gives the same file; the software marks the file as ours
+    metadata = {"Date": None, "Creator": software} if kind == "svg" else {"Software": software}
+
+    def draw(partial: Path) -> None:
+        with rc_context({"svg.hashsalt": "skinnerlab"}):
+            figure.savefig(partial, format=kind, dpi=150, metadata=metadata)
+
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        with rc_context({"svg.hashsalt": "skinnerlab"}):
-            figure.savefig(path, format=kind, dpi=150, metadata=metadata)
     except OSError as error:
         raise SkinnerlabError(f"cannot write {path}: {error.strerror or error}") from None
+    write_replacing(path, draw, ours=is_skinnerlab_plot)
     return figure
+
+
+def _paths(traces: Sequence[Trace]) -> list[Path]:
+    """The files the traces were read from: a plot never goes over one of them."""
+    return [trace.path for trace in traces]
 
 
 def _who(trace: Trace) -> str:
@@ -143,14 +224,13 @@ def _protocols(traces: Sequence[Trace]) -> str:
     return ", ".join(names)
 
 
-def learning_curve(traces: Sequence[Trace], path: Path | str, *, block: int = 10) -> Figure:
+def learning_curve(traces: Sequence[Trace], path: Path | str, *, block: int = 10, force: bool = False) -> Figure:
     """Accuracy per block of trials, a thin line per seed and the median bold, stages marked (learning at a glance).
 
     Blocks are counted within each stage, and the median is taken across seeds block by block; a
     block with no correct or incorrect trial (only omissions) leaves a gap.
     """
-    path = Path(path)
-    plot_format(path)
+    path = check_plot_target(path, force=force, inputs=_paths(traces))
     if block < 1:
         raise SkinnerlabError(f"a block must hold at least one trial, not {block}")
     if not any(trace.trials for trace in traces):
@@ -205,7 +285,7 @@ def learning_curve(traces: Sequence[Trace], path: Path | str, *, block: int = 10
     axes.set_ylabel(f"accuracy per block of {block} trials\n(correct / (correct + incorrect))")
     figure.suptitle(f"{_protocols(traces)}: learning curve")
     axes.legend(loc="lower right", fontsize=8, framealpha=0.9)
-    return _save(figure, path)
+    return _save(figure, path, force=force, inputs=_paths(traces))
 
 
 def _primary_reinforcers(trace: Trace) -> set[str] | None:
@@ -229,14 +309,13 @@ def default_response(trace: Trace) -> str:
     return (others or actions).most_common(1)[0][0]
 
 
-def cumulative_record(trace: Trace, path: Path | str, *, response: str | None = None) -> Figure:
+def cumulative_record(trace: Trace, path: Path | str, *, response: str | None = None, force: bool = False) -> Figure:
     """Responses over time as a cumulative recorder draws them, a pip on the curve at each primary reinforcer.
 
     ``response`` is the action to count (its text, e.g. ``PRESS(bar)``); by default the most
     frequent action other than GOTO. Stage boundaries are marked.
     """
-    path = Path(path)
-    plot_format(path)
+    path = check_plot_target(path, force=force, inputs=[trace.path])
     if not trace.steps:
         raise TraceError(f"{trace.path} has no steps")
     if response is None:
@@ -280,13 +359,12 @@ def cumulative_record(trace: Trace, path: Path | str, *, response: str | None = 
     axes.set_ylabel(f"cumulative {response} responses")
     figure.suptitle(f"{_who(trace)}: cumulative record")
     axes.legend(loc="upper left", fontsize=8, framealpha=0.9)
-    return _save(figure, path)
+    return _save(figure, path, force=force, inputs=[trace.path])
 
 
-def live_predictors(trace: Trace, path: Path | str) -> Figure:
+def live_predictors(trace: Trace, path: Path | str, *, force: bool = False) -> Figure:
     """The number of live predictors per consequent over time, from the created and deleted events."""
-    path = Path(path)
-    plot_format(path)
+    path = check_plot_target(path, force=force, inputs=[trace.path])
     events = [record for record in trace.predictors if record.event in ("created", "deleted")]
     if not events:
         subject = trace.run_metadata.get("subject")
@@ -317,7 +395,7 @@ def live_predictors(trace: Trace, path: Path | str) -> Figure:
     total = sum(len(ids) for ids in alive.values())
     figure.suptitle(f"{_who(trace)}: live predictors per consequent ({total} at the end)")
     axes.legend(title="consequent", loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, title_fontsize=8)
-    return _save(figure, path)
+    return _save(figure, path, force=force, inputs=[trace.path])
 
 
 def merit_demerit_curves(rate: float = 0.5, max_samples: int = 100) -> tuple[list[int], list[float], list[float]]:
@@ -331,10 +409,9 @@ def merit_demerit_curves(rate: float = 0.5, max_samples: int = 100) -> tuple[lis
     return ns, [merit(r, n) for r, n in zip(rs, ns, strict=True)], [demerit(r, n) for r, n in zip(rs, ns, strict=True)]
 
 
-def merit_demerit(path: Path | str, *, rate: float = 0.5, max_samples: int = 100) -> Figure:
+def merit_demerit(path: Path | str, *, rate: float = 0.5, max_samples: int = 100, force: bool = False) -> Figure:
     """The paper's Figure 2: merit and demerit, lower and upper bounds on the reward rate, close in on it as n grows."""
-    path = Path(path)
-    plot_format(path)
+    path = check_plot_target(path, force=force)
     ns, merits, demerits = merit_demerit_curves(rate, max_samples)
     figure, axes = _figure()
     axes.fill_between(ns, merits, demerits, color="#dfe8f3", label="uncertainty (demerit − merit)")
@@ -347,4 +424,4 @@ def merit_demerit(path: Path | str, *, rate: float = 0.5, max_samples: int = 100
     axes.set_ylabel("estimated reward rate")
     axes.set_title(f"Figure 2: merit and demerit converge on the true rate (r = round({rate:g}·n))")
     axes.legend(loc="upper right", fontsize=8, framealpha=0.95)
-    return _save(figure, path)
+    return _save(figure, path, force=force)

@@ -8,6 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from skinnerlab import plots
@@ -144,7 +145,8 @@ def test_cumulative_record_counts_the_response(traces: list[Trace], tmp_path: Pa
         step.action == "PRESS(switch1)" for step in trace.steps
     )
     with pytest.raises(TraceError, match=r"never an action .*; did you mean 'PRESS\(switch[12]\)'\?"):
-        plots.cumulative_record(trace, tmp_path / "cr.png", response="PRESS(switch3)")
+        plots.cumulative_record(trace, tmp_path / "unwritten.png", response="PRESS(switch3)")
+    assert not (tmp_path / "unwritten.png").exists()
 
 
 def test_live_predictors_end_with_the_predictors_alive(traces: list[Trace], tmp_path: Path) -> None:
@@ -162,3 +164,75 @@ def test_live_predictors_of_a_subject_that_makes_none(tmp_path: Path) -> None:
     assert result.trace is not None
     with pytest.raises(TraceError, match="no predictor records"):
         plots.live_predictors(read_trace(result.trace), tmp_path / "lp.png")
+
+
+# --- which files a plot may replace (issue 10, item 1) --------------------------------------------
+
+
+@pytest.mark.parametrize("suffix", [".png", ".svg"])
+def test_plots_are_marked_and_recognised_as_ours(tmp_path: Path, suffix: str) -> None:
+    ours = tmp_path / f"ours{suffix}"
+    plots.merit_demerit(ours)
+    assert plots.is_skinnerlab_plot(ours)
+    again = tmp_path / f"again{suffix}"
+    plots.merit_demerit(again)
+    assert again.read_bytes() == ours.read_bytes()  # the mark is deterministic
+    foreign = tmp_path / f"foreign{suffix}"
+    figure = Figure()
+    FigureCanvasAgg(figure)
+    figure.add_subplot().plot([0, 1])
+    figure.savefig(foreign)  # matplotlib's own mark, not ours
+    assert not plots.is_skinnerlab_plot(foreign)
+    assert not plots.is_skinnerlab_plot(tmp_path)
+    (tmp_path / f"text{suffix}").write_text("<?xml version='1.0'?><notes>skinnerlab 0.1</notes>")
+    assert not plots.is_skinnerlab_plot(tmp_path / f"text{suffix}")
+
+
+@pytest.mark.parametrize("force", [False, True])
+def test_a_file_that_is_not_our_plot_is_never_replaced(tmp_path: Path, force: bool) -> None:
+    for name, data in [("notes.png", b"my notes"), ("photo.png", PNG + b"\x00" * 64), ("figure.svg", b"<svg/>")]:
+        path = tmp_path / name
+        path.write_bytes(data)
+        with pytest.raises(SkinnerlabError, match="is not a plot written by skinnerlab; it is never replaced"):
+            plots.merit_demerit(path, force=force)
+        assert path.read_bytes() == data
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["figure.svg", "notes.png", "photo.png"]
+
+
+def test_our_plot_is_replaced_only_with_force(traces: list[Trace], tmp_path: Path) -> None:
+    path = tmp_path / "cr.png"
+    plots.cumulative_record(traces[0], path)
+    before = path.read_bytes()
+    with pytest.raises(SkinnerlabError, match="already exists; pass --force"):
+        plots.cumulative_record(traces[1], path)
+    assert path.read_bytes() == before
+    plots.cumulative_record(traces[1], path, force=True)
+    assert path.read_bytes() != before and plots.is_skinnerlab_plot(path)
+
+
+def test_a_plot_never_goes_over_its_input_trace(traces: list[Trace], tmp_path: Path) -> None:
+    disguised = tmp_path / "run.png"  # a trace with an image's name
+    disguised.write_bytes(traces[0].path.read_bytes())
+    trace = read_trace(disguised)
+    for draw in (plots.cumulative_record, plots.live_predictors):
+        with pytest.raises(SkinnerlabError, match="is an input trace of this command"):
+            draw(trace, disguised, force=True)
+    with pytest.raises(SkinnerlabError, match="is an input trace of this command"):
+        plots.learning_curve([traces[0], trace], disguised, force=True)
+    assert disguised.read_bytes() == traces[0].path.read_bytes()
+
+
+def test_a_failed_plot_leaves_the_old_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = tmp_path / "merit.svg"
+    plots.merit_demerit(path)
+    before = path.read_bytes()
+
+    def broken_savefig(self: Figure, target: Path, **options: object) -> None:
+        Path(target).write_bytes(b"half an image")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", broken_savefig)
+    with pytest.raises(SkinnerlabError, match="No space left on device"):
+        plots.merit_demerit(path, rate=0.3, force=True)
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["merit.svg"]

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from skinnerlab.cli.app import app, reports_errors
-from skinnerlab.errors import TraceError
-from skinnerlab.trace import Trace, read_trace
-from skinnerlab.trace.across import expand_runs
+
+if TYPE_CHECKING:
+    from skinnerlab.trace import Trace
+
+# The trace layer and matplotlib are imported inside the commands: `skinnerlab --help` needs neither.
 
 plot_app = typer.Typer(
     help="Plot runs as PNG or SVG (from the --out suffix): learning curves, cumulative records, predictors, Figure 2.",
@@ -24,10 +26,13 @@ Out = Annotated[
     typer.Option("--out", "-o", metavar="FILE", help="The plot to write: a .png or .svg file.", show_default=False),
 ]
 Run = Annotated[Path, typer.Argument(metavar="RUN.mcap", help="The trace.", show_default=False)]
+Force = Annotated[bool, typer.Option("--force", help="Replace an existing plot that skinnerlab drew.")]
 
 
 def _load(path: Path) -> Trace:
     """Read a trace, its warnings (a truncated file, say) on stderr."""
+    from skinnerlab.trace import read_trace
+
     trace = read_trace(path)
     for warning in trace.warnings:
         print(f"warning: {path}: {warning}", file=sys.stderr)
@@ -36,6 +41,9 @@ def _load(path: Path) -> Trace:
 
 def _load_runs(runs: list[Path]) -> list[Trace]:
     """The traces named and in the directories named; in a directory an unreadable one is skipped, with a warning."""
+    from skinnerlab.errors import TraceError
+    from skinnerlab.trace.across import expand_runs
+
     traces = []
     for run in runs:
         if not run.is_dir():
@@ -65,12 +73,13 @@ def learning_curve_command(
     ],
     out: Out,
     block: Annotated[int, typer.Option("--block", metavar="N", min=1, help="Trials per block.")] = 10,
+    force: Force = False,
 ) -> None:
     """Accuracy per block of trials: one line per seed, the median bold, stage boundaries marked."""
-    from skinnerlab.plots import learning_curve, plot_format  # matplotlib loads only when plotting
+    from skinnerlab.plots import check_plot_target, learning_curve  # matplotlib loads only when plotting
 
-    plot_format(out)  # a wrong suffix fails before any trace is read
-    learning_curve(_load_runs(runs), out, block=block)
+    check_plot_target(out, force=force, inputs=runs)  # a wrong or taken --out fails before any trace is read
+    learning_curve(_load_runs(runs), out, block=block, force=force)
     _wrote(out)
 
 
@@ -85,23 +94,24 @@ def cumulative_command(
             "--response", metavar="ACTION", help="The action to count (default: the most frequent one not a GOTO)."
         ),
     ] = None,
+    force: Force = False,
 ) -> None:
     """A cumulative record: responses over time, a mark at each primary reinforcer, as operant labs draw it."""
-    from skinnerlab.plots import cumulative_record, plot_format
+    from skinnerlab.plots import check_plot_target, cumulative_record
 
-    plot_format(out)
-    cumulative_record(_load(run), out, response=response)
+    check_plot_target(out, force=force, inputs=[run])
+    cumulative_record(_load(run), out, response=response, force=force)
     _wrote(out)
 
 
 @plot_app.command("predictors")
 @reports_errors
-def predictors_command(run: Run, out: Out) -> None:
+def predictors_command(run: Run, out: Out, force: Force = False) -> None:
     """The number of live predictors per consequent over the run."""
-    from skinnerlab.plots import live_predictors, plot_format
+    from skinnerlab.plots import check_plot_target, live_predictors
 
-    plot_format(out)
-    live_predictors(_load(run), out)
+    check_plot_target(out, force=force, inputs=[run])
+    live_predictors(_load(run), out, force=force)
     _wrote(out)
 
 
@@ -113,9 +123,10 @@ def merit_command(
         float, typer.Option("--rate", metavar="R", min=0.0, max=1.0, help="The true reward rate r/n.")
     ] = 0.5,
     samples: Annotated[int, typer.Option("--samples", metavar="N", min=1, help="Samples n up to N.")] = 100,
+    force: Force = False,
 ) -> None:
     """The paper's Figure 2: merit and demerit converge on the true reward rate as samples grow."""
     from skinnerlab.plots import merit_demerit
 
-    merit_demerit(out, rate=rate, max_samples=samples)
+    merit_demerit(out, rate=rate, max_samples=samples, force=force)
     _wrote(out)

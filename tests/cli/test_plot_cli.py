@@ -76,7 +76,7 @@ def test_an_unreadable_trace_in_a_directory_is_skipped(runner: CliRunner, runs: 
     assert result.stderr == f"warning: skipped {folder / 'b.mcap'} is not an MCAP trace file\n"
     check_png(out)
     # ...but one named on its own is an error
-    result = runner.invoke(app, ["plot", "learning-curve", str(folder / "b.mcap"), "--out", str(out)])
+    result = runner.invoke(app, ["plot", "learning-curve", str(folder / "b.mcap"), "--out", str(out), "--force"])
     assert result.exit_code == 1
     assert result.stderr == f"error: {folder / 'b.mcap'} is not an MCAP trace file\n"
 
@@ -112,3 +112,22 @@ def test_help(runner: CliRunner) -> None:
     assert all(name in result.stdout for name in ("learning-curve", "cumulative", "predictors", "merit"))
     result = runner.invoke(app, ["--help"])
     assert "plot" in result.stdout
+
+
+def test_an_existing_file_needs_force_and_only_our_plots_are_replaced(
+    runner: CliRunner, runs: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "plot.png"
+    assert runner.invoke(app, ["plot", "merit", "--out", str(out)]).exit_code == 0
+    again = runner.invoke(app, ["plot", "merit", "--rate", "0.3", "--out", str(out)])
+    assert again.exit_code == 1 and f"error: {out} already exists; pass --force" in again.stderr
+    assert runner.invoke(app, ["plot", "merit", "--rate", "0.3", "--out", str(out), "--force"]).exit_code == 0
+    notes = tmp_path / "notes.svg"
+    notes.write_text("<svg>my own drawing</svg>")
+    trace = str(runs / "dmts-seed0.mcap")
+    for arguments in (["merit"], ["cumulative", trace], ["predictors", trace], ["learning-curve", str(runs)]):
+        result = runner.invoke(app, ["plot", *arguments, "--out", str(notes), "--force"])
+        assert result.exit_code == 1, arguments
+        assert "is not a plot written by skinnerlab; it is never replaced" in result.stderr
+        assert "Traceback" not in result.stderr
+    assert notes.read_text() == "<svg>my own drawing</svg>"
