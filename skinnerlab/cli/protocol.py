@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import stat
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -9,8 +11,30 @@ from typing import Annotated
 import typer
 
 from skinnerlab.cli.app import app, reports_errors
-from skinnerlab.errors import ProtocolError, SkinnerlabError
-from skinnerlab.protocol import load_protocol, protocol_schema_text
+from skinnerlab.errors import SkinnerlabError
+
+# The protocol layer (pydantic, lark, PyYAML) is imported inside the commands: `skinnerlab --help` needs none.
+
+SCHEMA_SIZE_LIMIT = 4 * 1024 * 1024
+"""A file larger than this (bytes) is never taken for a schema skinnerlab wrote (the schema is ~40 kB)."""
+
+
+def is_protocol_schema(path: Path) -> bool:
+    """Whether ``path`` is a protocol JSON Schema as ``skinnerlab schema`` writes it (read only if small)."""
+    try:
+        found = path.stat()
+        if not stat.S_ISREG(found.st_mode) or found.st_size > SCHEMA_SIZE_LIMIT:
+            return False
+        data = json.loads(path.read_bytes())
+    except (OSError, ValueError):
+        return False
+    return (
+        isinstance(data, dict)
+        and str(data.get("$schema", "")).startswith("https://json-schema.org/")
+        and data.get("title") == "Protocol"
+        and isinstance(data.get("$defs"), dict)
+        and {"Box", "Stage"} <= data["$defs"].keys()
+    )
 
 
 @app.command()
@@ -22,6 +46,9 @@ def validate(
     ] = None,
 ) -> None:
     """Check protocol files: one line per valid file, FILE:LINE:COL: message per problem; exit 1 if any."""
+    from skinnerlab.errors import ProtocolError
+    from skinnerlab.protocol import load_protocol
+
     invalid = 0
     for path in files:
         try:
@@ -52,13 +79,20 @@ def validate(
 @reports_errors
 def schema(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Write to this file instead of stdout.")] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing schema file that skinnerlab wrote.")
+    ] = False,
 ) -> None:
     """Print the JSON Schema of protocol files (for editors: yaml-language-server)."""
+    from skinnerlab.outputs import check_output, write_replacing
+    from skinnerlab.protocol import protocol_schema_text
+
+    if out is not None:  # before the schema is built: a refused --out costs nothing
+        check_output(out, force=force, what="a protocol schema", ours=is_protocol_schema)
     text = protocol_schema_text()
     if out is None:
         sys.stdout.write(text)
-    else:
-        try:
-            out.write_text(text, encoding="utf-8")
-        except OSError as error:
-            raise SkinnerlabError(f"cannot write {out}: {error.strerror}") from None
+        return
+    if not out.parent.is_dir():
+        raise SkinnerlabError(f"cannot write {out}: {out.parent} is not a directory")
+    write_replacing(out, lambda partial: partial.write_text(text, encoding="utf-8"), ours=is_protocol_schema)
