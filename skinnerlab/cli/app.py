@@ -2,7 +2,8 @@
 
 Commands stay thin: they parse arguments, call the library and print. A
 :class:`~skinnerlab.errors.SkinnerlabError` becomes ``error: ...`` on stderr and its exit code,
-never a traceback.
+never a traceback. Command modules import the library inside their command functions, so that
+building the command tree (``--help``, ``--version``) imports none of it.
 """
 
 from __future__ import annotations
@@ -11,14 +12,15 @@ import functools
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, ParamSpec, TypeVar
+from typing import TYPE_CHECKING, Annotated, ParamSpec, TypeVar
 
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from skinnerlab import __version__
 from skinnerlab.errors import SkinnerlabError
+
+if TYPE_CHECKING:
+    from rich.progress import Progress
 
 __all__ = ["OverridesOption", "ProtocolArgument", "SubjectOption", "app", "fail", "progress_bar", "reports_errors"]
 
@@ -68,6 +70,9 @@ def reports_errors(command: Callable[P, R]) -> Callable[P, R]:
 
 def progress_bar() -> Progress:
     """A progress bar on stderr that vanishes when done and stays silent when stderr is not a terminal."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
     console = Console(stderr=True)
     return Progress(
         TextColumn("{task.description}"),

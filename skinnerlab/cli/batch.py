@@ -6,16 +6,16 @@ import importlib
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
-from skinnerlab.batch import BatchResult, Status, parse_seeds, run_batch
 from skinnerlab.cli.app import OverridesOption, ProtocolArgument, SubjectOption, app, progress_bar, reports_errors
-from skinnerlab.trace import read_trace
-from skinnerlab.trace.tables import LAST_TRIALS, accuracy
+
+if TYPE_CHECKING:  # the library is imported inside the command: `skinnerlab --help` needs none of it
+    from rich.table import Table
+
+    from skinnerlab.batch import BatchResult, Status
 
 
 def _across() -> tuple[Callable[[list[Path]], Any], Callable[[Any], str]] | None:
@@ -31,6 +31,9 @@ def _across() -> tuple[Callable[[list[Path]], Any], Callable[[Any], str]] | None
 
 def _last_accuracy(path: Path) -> str:
     """Accuracy over the last trials of the stage the run ended in, from the trace's TrialRecords."""
+    from skinnerlab.trace import read_trace
+    from skinnerlab.trace.tables import LAST_TRIALS, accuracy
+
     trials = read_trace(path).trials
     if not trials:
         return "—"
@@ -41,6 +44,10 @@ def _last_accuracy(path: Path) -> str:
 
 def seed_table(result: BatchResult) -> Table:
     """A row per seed: status, why it ended, steps, trials per stage, and the last stage's last-20 accuracy."""
+    from rich.table import Table
+
+    from skinnerlab.trace.tables import LAST_TRIALS
+
     stages: list[str] = []
     for outcome in result.outcomes.values():
         for stage in outcome.figures.stages if outcome.figures is not None else ():
@@ -85,10 +92,20 @@ def batch(
         Path | None,
         typer.Option("--out", "-o", help="The directory of the traces (default: runs/<protocol>[-<subject>]/)."),
     ] = None,
-    max_steps: Annotated[int | None, typer.Option(min=1, help="End each run after this many steps.")] = None,
-    force: Annotated[bool, typer.Option("--force", help="Re-run seeds whose trace is already complete.")] = False,
+    max_steps: Annotated[
+        int | None,
+        typer.Option(min=1, help="End each run after this many steps (replaces the protocol's max_steps)."),
+    ] = None,
+    force: Annotated[
+        bool,
+        typer.Option("--force", help="Re-run seeds whose trace is already complete (only traces are ever replaced)."),
+    ] = False,
 ) -> None:
     """Run PROTOCOL once per seed in parallel, one trace per seed; run it again to resume an interrupted batch."""
+    from rich.console import Console
+
+    from skinnerlab.batch import parse_seeds, run_batch
+
     chosen = parse_seeds(seeds)
     with progress_bar() as bar:
         task = bar.add_task("seeds", total=len(chosen))

@@ -8,8 +8,6 @@ from typing import Annotated
 import typer
 
 from skinnerlab.cli.app import app
-from skinnerlab.errors import PredictorSyntaxError
-from skinnerlab.language import parse_predictor
 
 predictor_app = typer.Typer(
     help="Format and check predictors such as 'RECEIVE(water) ← HEAR(pump) & GOTO(dispenser)'.",
@@ -48,6 +46,9 @@ def fmt(
     ascii: Annotated[bool, typer.Option("--ascii", help="Print the arrow as '<-' instead of '←'.")] = False,
 ) -> None:
     """Print each predictor in canonical form; exit 1 if any does not parse."""
+    from skinnerlab.errors import PredictorSyntaxError
+    from skinnerlab.language import parse_predictor  # lark loads only when a predictor is parsed
+
     sources = [(f"argument {index}", text) for index, text in enumerate(texts, start=1)] if texts else _stdin_lines()
     failures = 0
     for source, text in sources:

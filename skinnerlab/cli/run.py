@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
 from skinnerlab.cli.app import OverridesOption, ProtocolArgument, SubjectOption, app, progress_bar, reports_errors
-from skinnerlab.protocol import load_protocol
-from skinnerlab.records import Record, StageRecord, TrialRecord
-from skinnerlab.run import RunResult, run_protocol
+
+if TYPE_CHECKING:  # the library is imported inside the command: `skinnerlab --help` needs none of it
+    from rich.table import Table
+
+    from skinnerlab.records import Record
+    from skinnerlab.run import RunResult
 
 
 def _fraction(value: float | None) -> str:
@@ -22,6 +23,8 @@ def _fraction(value: float | None) -> str:
 
 def stage_table(result: RunResult) -> Table:
     """The per-stage table printed at the end of a run."""
+    from rich.table import Table
+
     table = Table(title=f"{result.protocol} · seed {result.seed} · {result.subject}", title_justify="left")
     for column in ("stage", "trials", "steps", "reinforcers", "correct", "incorrect", "accuracy", "ended by"):
         table.add_column(column, justify="left" if column in ("stage", "ended by") else "right")
@@ -58,10 +61,21 @@ def run(
         Path | None, typer.Option("--out", "-o", help="The trace file (default: runs/<protocol>-seed<seed>.mcap).")
     ] = None,
     overrides: OverridesOption = None,
-    max_steps: Annotated[int | None, typer.Option(min=1, help="End the run after this many steps.")] = None,
-    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing trace file.")] = False,
+    max_steps: Annotated[
+        int | None,
+        typer.Option(min=1, help="End the run after this many steps (replaces the protocol's max_steps)."),
+    ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing trace file (only a skinnerlab trace is ever replaced).")
+    ] = False,
 ) -> None:
     """Run PROTOCOL with its subject, write an MCAP trace, and print each stage's figures."""
+    from rich.console import Console
+
+    from skinnerlab.protocol import load_protocol
+    from skinnerlab.records import StageRecord, TrialRecord
+    from skinnerlab.run import run_protocol
+
     loaded = load_protocol(protocol)
     planned = sum(stage.trials or 0 for stage in loaded.protocol.stages)
     with progress_bar() as bar:

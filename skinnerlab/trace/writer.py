@@ -17,9 +17,7 @@ from mcap.well_known import MessageEncoding, SchemaEncoding
 from mcap.writer import CompressionType, Writer
 
 from skinnerlab.errors import TraceError
-from skinnerlab.outputs import check_output
 from skinnerlab.records import RECORD_TYPES, Record
-from skinnerlab.trace.ownership import written_by_skinnerlab
 
 __all__ = ["NS_PER_STEP", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
 
@@ -197,6 +195,9 @@ def _open(path: Path, overwrite: bool) -> _DirectFile:
     Only a file this writer wrote is ever overwritten (see :mod:`skinnerlab.trace.ownership`); any
     other file, a link, a directory or a device is refused whatever ``overwrite`` says.
     """
+    from skinnerlab.outputs import check_output  # needed only when a file is opened
+    from skinnerlab.trace.ownership import written_by_skinnerlab
+
     check_output(path, force=overwrite, what="an MCAP trace", ours=written_by_skinnerlab, error=TraceError)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -8,6 +8,7 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner
 
+import skinnerlab.batch as batch_module
 import skinnerlab.cli.batch as batch_cli
 from skinnerlab.batch import BatchInterruptedError, BatchResult
 from skinnerlab.cli import app
@@ -130,7 +131,7 @@ def test_an_interrupted_batch_exits_130_with_how_to_resume(
         message = "interrupted after 2 of 5 seeds; run the same command again to resume"
         raise BatchInterruptedError(message, BatchResult("magazine", "random", Path("out"), [0, 1, 2, 3, 4]))
 
-    monkeypatch.setattr(batch_cli, "run_batch", interrupted)
+    monkeypatch.setattr(batch_module, "run_batch", interrupted)  # the command imports it when it runs
     result = runner.invoke(app, ["batch", MAGAZINE, "--seeds", "0..4"])
     assert result.exit_code == 130
     assert "error: interrupted after 2 of 5 seeds; run the same command again to resume" in result.stderr

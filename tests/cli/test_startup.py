@@ -1,0 +1,74 @@
+"""Start-up (issue 10, item 14): ``--help`` and ``--version`` build the command tree without the library.
+
+Structural, not timed: a fresh interpreter imports the CLI and answers ``--version``/``--help``,
+then reports which modules it loaded; none of the heavy ones may be among them.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+HEAVY = (
+    "mcap",
+    "pydantic",
+    "lark",
+    "matplotlib",
+    "yaml",
+    "numpy",
+    "zstandard",
+    "skinnerlab.protocol",
+    "skinnerlab.engine",
+    "skinnerlab.batch",
+    "skinnerlab.run",
+    "skinnerlab.trace",
+    "skinnerlab.language",
+)
+"""Modules the command tree must not import: parsing, models, tracing, plotting."""
+
+PROBE = """
+import contextlib, io, json, sys
+import typer.main
+from skinnerlab.cli import app
+typer.main.get_command(app)  # the whole command tree, with every option of every command
+for arguments in {arguments!r}:
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):
+        app(arguments, prog_name="skinnerlab")
+print(json.dumps(sorted(sys.modules)))
+"""
+
+
+def _eager_trace_cli() -> bool:
+    """Whether skinnerlab/cli/trace.py (owned by the trace work) still imports the trace layer at its top."""
+    source = Path(__file__).resolve().parents[2] / "skinnerlab" / "cli" / "trace.py"
+    tree = ast.parse(source.read_text(encoding="utf-8"))
+    return any(
+        isinstance(node, ast.ImportFrom) and (node.module or "").startswith("skinnerlab.trace") for node in tree.body
+    )
+
+
+@pytest.mark.xfail(_eager_trace_cli(), reason="cli/trace.py imports the trace layer at module level", strict=True)
+@pytest.mark.parametrize("arguments", [[], ["--version"], ["--help"], ["run", "--help"], ["plot", "--help"]])
+def test_the_command_tree_imports_nothing_heavy(arguments: list[str]) -> None:
+    probe = PROBE.format(arguments=[arguments] if arguments else [])
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    loaded = set(json.loads(done.stdout))
+    heavy = sorted(name for name in loaded if name.split(".")[0] in HEAVY or name in HEAVY or name.startswith(HEAVY))
+    assert heavy == []
+
+
+def test_import_skinnerlab_is_cheap_and_names_load_on_use() -> None:
+    probe = (
+        "import json, sys, skinnerlab; v = skinnerlab.__version__; before = sorted(sys.modules);"
+        "from skinnerlab import parse_predictor; text = parse_predictor('RECEIVE(water) <- GOTO(dispenser)').text();"
+        "print(json.dumps([v, before, text]))"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    version, before, text = json.loads(done.stdout)
+    assert version and not [name for name in before if name.startswith(("lark", "pydantic", "skinnerlab.language"))]
+    assert text == "RECEIVE(water) ← GOTO(dispenser)"
