@@ -68,22 +68,23 @@ def check_output(
     bytes. The checks run before any work starts, so a refused command costs nothing.
     """
     check_not_input(path, inputs, error)
+    reached = _reached(path)
     try:
-        found = _reached(path).lstat()
+        found = reached.lstat()
     except FileNotFoundError:
         return
     except OSError as problem:
         raise error(f"cannot write {path}: {problem.strerror or problem}") from None
     if stat.S_ISLNK(found.st_mode):
         raise error(
-            f"{path} is a symbolic link (to {os.readlink(path)}); skinnerlab writes only regular files and never "
+            f"{path} is a symbolic link (to {os.readlink(reached)}); skinnerlab writes only regular files and never "
             "replaces a link: choose another --out"
         )
     if stat.S_ISDIR(found.st_mode):
         raise error(f"{path} is a directory; choose another --out")
     if not stat.S_ISREG(found.st_mode):
         raise error(f"{path} is not a regular file; choose another --out")
-    if not ours(path):
+    if not ours(reached):
         raise error(
             f"{path} exists and is not {what} written by skinnerlab; it is never replaced, whatever the flags: "
             "choose another --out or move the file away"
