@@ -52,14 +52,26 @@ def _eager_trace_cli() -> bool:
     )
 
 
+TYPER_OWN = ("pydantic", "pydantic_core")
+"""typer 0.29 itself coerces a subcommand's parameters through pydantic TypeAdapters when it runs one."""
+
+
+def _heavy(loaded: list[str], allowed: tuple[str, ...] = ()) -> list[str]:
+    """The modules of ``HEAVY`` (and their submodules) among ``loaded``, except those of ``allowed``."""
+
+    def within(name: str, roots: tuple[str, ...]) -> bool:
+        return any(name == root or name.startswith(root + ".") for root in roots)
+
+    return sorted(name for name in loaded if within(name, HEAVY) and not within(name, allowed))
+
+
 @pytest.mark.xfail(_eager_trace_cli(), reason="cli/trace.py imports the trace layer at module level", strict=True)
-@pytest.mark.parametrize("arguments", [[], ["--version"], ["--help"], ["run", "--help"], ["plot", "--help"]])
+@pytest.mark.parametrize("arguments", [[], ["--version"], ["--help"], ["run", "--help"], ["plot", "merit", "--help"]])
 def test_the_command_tree_imports_nothing_heavy(arguments: list[str]) -> None:
     probe = PROBE.format(arguments=[arguments] if arguments else [])
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
-    loaded = set(json.loads(done.stdout))
-    heavy = sorted(name for name in loaded if name.split(".")[0] in HEAVY or name in HEAVY or name.startswith(HEAVY))
-    assert heavy == []
+    subcommand = len(arguments) > 1
+    assert _heavy(json.loads(done.stdout), TYPER_OWN if subcommand else ()) == []
 
 
 def test_import_skinnerlab_is_cheap_and_names_load_on_use() -> None:
