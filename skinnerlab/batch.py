@@ -30,7 +30,14 @@ from typing import Literal
 from skinnerlab.errors import SkinnerlabError, TraceError
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, read_protocol
-from skinnerlab.run import DEFAULT_RUNS, StageFigures, _subject_override, run_protocol, trace_metadata
+from skinnerlab.run import (
+    DEFAULT_RUNS,
+    StageFigures,
+    _subject_override,
+    applied_max_steps,
+    run_protocol,
+    trace_metadata,
+)
 from skinnerlab.trace import Trace, read_trace
 from skinnerlab.trace.ownership import is_skinnerlab_trace
 
@@ -330,6 +337,7 @@ def run_batch(
     override_texts = tuple(overrides)  # plain text, to pass to the workers
     loaded = read_protocol(base.text, base.filename, _extra_overrides(subject, override_texts))
     model = loaded.protocol
+    applied_max_steps(model, max_steps)  # a bad limit fails before anything is made
     directory = Path(out) if out is not None else default_batch_dir(model.name, subject)
     try:
         directory.mkdir(parents=True, exist_ok=True)

@@ -269,3 +269,31 @@ def test_the_same_run_from_another_directory_gives_the_same_bytes(
     assert run["protocol_file"] == "dmts.yaml"
     assert run["protocol_sha256"] == hashlib.sha256(text.encode()).hexdigest()
     assert str(tmp_path) not in json.dumps(read_trace(tmp_path / "two.mcap").metadata)
+
+
+def test_a_partial_trace_left_by_a_killed_run_is_replaced_and_anything_else_in_its_place_refused(
+    runner: CliRunner, in_tmp: Path
+) -> None:
+    arguments = ["run", DMTS, "--subject", "random", "--max-steps", "200", "--out", "run.mcap"]
+    assert runner.invoke(app, arguments).exit_code == 0
+    whole = (in_tmp / "run.mcap").read_bytes()
+    (in_tmp / "run.mcap").rename(in_tmp / "run.mcap.partial")
+    (in_tmp / "run.mcap.partial").write_bytes(whole[: len(whole) // 2])  # as a SIGKILL leaves it
+    assert runner.invoke(app, arguments).exit_code == 0
+    assert sorted(p.name for p in in_tmp.iterdir()) == ["run.mcap"] and (in_tmp / "run.mcap").read_bytes() == whole
+    (in_tmp / "other.mcap.partial").write_text("my notes, by chance so named\n")
+    result = runner.invoke(app, [*arguments[:-1], "other.mcap"])
+    assert result.exit_code == 1 and "other.mcap.partial is in the way" in result.stderr
+    assert (in_tmp / "other.mcap.partial").read_text() == "my notes, by chance so named\n"
+    assert not (in_tmp / "other.mcap").exists()
+
+
+@pytest.mark.parametrize("limit", [0, -3, True, 2.5])
+def test_a_bad_max_steps_from_python_is_an_error_before_anything_runs(tmp_path: Path, limit: object) -> None:
+    from skinnerlab.batch import run_batch
+
+    with pytest.raises(SkinnerlabError, match="max_steps is a whole number"):
+        run_protocol(DMTS, max_steps=limit, out=tmp_path / "run.mcap")  # type: ignore[arg-type]
+    with pytest.raises(SkinnerlabError, match="max_steps is a whole number"):
+        run_batch(DMTS, [0], max_steps=limit, out=tmp_path / "batch")  # type: ignore[arg-type]
+    assert list(tmp_path.iterdir()) == []
