@@ -99,10 +99,8 @@ def run(
         )
     Console(width=max(140, Console().width)).print(stage_table(result))
     if result.reason == "max_steps":
-        print(
-            f"stopped after {result.steps} steps (--max-steps or the protocol's max_steps) before the last stage ended",
-            file=sys.stderr,
-        )
+        limit = "--max-steps" if max_steps is not None else "the protocol's max_steps"
+        print(f"stopped after {result.steps} steps ({limit}) before the last stage ended", file=sys.stderr)
     elif result.reason == "interrupted":
         print(f"interrupted after {result.steps} steps; the trace holds every step so far", file=sys.stderr)
     elif result.reason == "script":

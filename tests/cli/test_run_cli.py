@@ -35,7 +35,7 @@ def test_run_writes_a_trace_named_after_the_protocol_and_seed(runner: CliRunner,
     for column in ("stage", "trials", "steps", "reinforcers", "correct", "incorrect", "accuracy"):
         assert column in result.stdout
     assert "magazine" in result.stdout
-    assert "stopped after 400 steps" in result.stderr
+    assert "stopped after 400 steps (--max-steps) before the last stage ended" in result.stderr
     read = read_trace(trace)
     assert read.complete and len(read.steps) == 400
     assert read.metadata["run"]["seed"] == "4" and read.metadata["run"]["subject"] == "random"
@@ -248,6 +248,7 @@ def test_max_steps_above_the_protocols_limit_wins_and_is_recorded(runner: CliRun
     default = read_trace(in_tmp / "default.mcap")
     assert default.run is not None and default.run.steps == 100
     assert default.run_metadata["max_steps"] == "100"  # what applied: the protocol's, not ""
+    assert "stopped after 250 steps (--max-steps)" in result.stderr
 
 
 def test_the_same_run_from_another_directory_gives_the_same_bytes(
