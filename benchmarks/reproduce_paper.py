@@ -77,10 +77,10 @@ def main() -> None:
         shares.append((created["SEE(switch1)"] + created["SEE(switch2)"]) / total if total else 0.0)
 
     first = min(traces)
-    learning_curve(list(traces.values()), images / "learning-curve.png")
-    cumulative_record(traces[first], images / "cumulative-record.png", response="PRESS(switch1)")
-    live_predictors(traces[first], images / "live-predictors.png")
-    merit_demerit(images / "merit-demerit.png")
+    learning_curve(list(traces.values()), images / "learning-curve.png", force=True)  # replaces only its own plots
+    cumulative_record(traces[first], images / "cumulative-record.png", response="PRESS(switch1)", force=True)
+    live_predictors(traces[first], images / "live-predictors.png", force=True)
+    merit_demerit(images / "merit-demerit.png", force=True)
 
     stages = {stage["name"]: stage for stage in data["stages"]}
     created = data["predictors_created"]["total"]
