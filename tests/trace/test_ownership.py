@@ -118,3 +118,19 @@ def test_the_writer_overwrites_only_files_it_wrote(tmp_path: Path) -> None:
     with pytest.raises(TraceError, match=r"link\.mcap is a symbolic link"):
         TraceWriter(link, metadata={"run": {}}, overwrite=True)
     assert notes.read_bytes() == b"my notes\n"
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.binary(max_size=2048), magic=st.booleans())
+def test_arbitrary_bytes_are_never_ours_and_never_break_the_check(tmp_path_factory, data: bytes, magic: bool) -> None:  # type: ignore[no-untyped-def]
+    path = _file(tmp_path_factory.mktemp("any"), (b"\x89MCAP0\r\n" if magic else b"") + data)
+    assert not is_skinnerlab_trace(path)
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.binary(max_size=4096))
+def test_garbage_after_our_header_is_not_a_run_trace(tmp_path_factory, trace_bytes: bytes, data: bytes) -> None:  # type: ignore[no-untyped-def]
+    header_end = 8 + 9 + int.from_bytes(trace_bytes[9:17], "little")  # magic, then the header record
+    path = _file(tmp_path_factory.mktemp("garbage"), trace_bytes[:header_end] + data)
+    assert written_by_skinnerlab(path)
+    assert not is_skinnerlab_trace(path) or b"skinnerlab-trace/1" in data
