@@ -26,7 +26,7 @@ def is_protocol_schema(path: Path) -> bool:
         if not stat.S_ISREG(found.st_mode) or found.st_size > SCHEMA_SIZE_LIMIT:
             return False
         data = json.loads(path.read_bytes())
-    except (OSError, ValueError):
+    except (OSError, ValueError, RecursionError):  # RecursionError: JSON nested too deep to be a schema
         return False
     return (
         isinstance(data, dict)

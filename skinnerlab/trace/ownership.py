@@ -59,25 +59,29 @@ def written_by_skinnerlab(path: Path | str) -> bool:
 def _identify(path: Path) -> tuple[str | None, str | None]:
     """The MCAP header's library and the ``run`` metadata's format, each None when not found."""
     try:
-        if not stat.S_ISREG(path.stat().st_mode):  # never open a FIFO or a device: it may block or never end
+        found = path.stat()
+        if not stat.S_ISREG(found.st_mode):  # never open a FIFO or a device: it may block or never end
             return None, None
         with path.open("rb") as stream:
-            return _scan(stream)
+            return _scan(stream, found.st_size)
     except OSError:
         return None, None
 
 
-def _scan(stream: BinaryIO) -> tuple[str | None, str | None]:
-    """Read the header, then look through the first records for the ``run`` metadata record."""
+def _scan(stream: BinaryIO, size: int) -> tuple[str | None, str | None]:
+    """Read the header, then look through the first records for the ``run`` metadata record.
+
+    ``size`` is the file's length: a record said to run past it is where the file was cut short.
+    """
     if stream.read(len(_MAGIC)) != _MAGIC:
         return None, None
     head = stream.read(_RECORD.size)
     if len(head) < _RECORD.size:
         return None, None
     opcode, length = _RECORD.unpack(head)
-    body = stream.read(min(length, RUN_METADATA_LIMIT))
-    if opcode != _HEADER or len(body) < length:
+    if opcode != _HEADER or length > min(RUN_METADATA_LIMIT, size):
         return None, None
+    body = stream.read(length)
     try:
         _, offset = _string(body, 0)  # the profile
         library, _ = _string(body, offset)
@@ -88,18 +92,15 @@ def _scan(stream: BinaryIO) -> tuple[str | None, str | None]:
         if len(head) < _RECORD.size:
             break
         opcode, length = _RECORD.unpack(head)
-        if opcode in (_DATA_END, _FOOTER):
+        if opcode in (_DATA_END, _FOOTER) or stream.tell() + length > size:
             break
         if opcode != _METADATA:
             stream.seek(length, 1)
             continue
         if length > RUN_METADATA_LIMIT:
             break
-        body = stream.read(length)
-        if len(body) < length:
-            break
         try:
-            name, values = _metadata(body)
+            name, values = _metadata(stream.read(length))
         except (struct.error, UnicodeDecodeError, ValueError):
             break
         if name == "run":

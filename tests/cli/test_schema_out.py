@@ -54,3 +54,11 @@ def test_the_committed_schema_counts_as_ours(runner: CliRunner, tmp_path: Path) 
     copy = tmp_path / "protocol.schema.json"
     copy.write_bytes(committed.read_bytes())
     assert runner.invoke(app, ["schema", "-o", str(copy), "--force"]).exit_code == 0
+
+
+def test_deeply_nested_json_in_the_way_is_refused_not_a_crash(runner: CliRunner, tmp_path: Path) -> None:
+    path = tmp_path / "deep.json"
+    path.write_text("[" * 200_000)
+    result = runner.invoke(app, ["schema", "--out", str(path), "--force"])
+    assert result.exit_code == 1 and "is not a protocol schema written by skinnerlab" in result.stderr
+    assert "Traceback" not in result.stderr
