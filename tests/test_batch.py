@@ -323,15 +323,17 @@ def test_a_file_in_a_seeds_place_that_is_not_a_trace_is_never_replaced(tmp_path:
     elsewhere = tmp_path.parent / f"{tmp_path.name}-elsewhere.txt"
     elsewhere.write_text("kept\n")
     (tmp_path / "seed2.mcap").symlink_to(elsewhere)
-    result = run_batch(MAGAZINE, [0, 1, 2, 3], subject="random", max_steps=100, out=tmp_path, jobs=2, force=force)
-    assert result.done == [0] and result.failed == [1, 2, 3]
+    os.mkfifo(tmp_path / "seed4.mcap")  # opening it would block
+    result = run_batch(MAGAZINE, [0, 1, 2, 3, 4], subject="random", max_steps=100, out=tmp_path, jobs=2, force=force)
+    assert result.done == [0] and result.failed == [1, 2, 3, 4]
+    assert "seed4.mcap is not a regular file" in (result.outcomes[4].error or "")
     assert "seed1.mcap exists and is not a trace written by skinnerlab; it is never replaced" in (
         result.outcomes[1].error or ""
     )
     assert "seed2.mcap is a symbolic link" in (result.outcomes[2].error or "")
     assert "seed3.mcap is a directory" in (result.outcomes[3].error or "")
     assert notes.read_bytes() == b"not a trace: someone's notes\n" and elsewhere.read_text() == "kept\n"
-    assert _traces(tmp_path) == ["seed0.mcap", "seed1.mcap", "seed2.mcap", "seed3.mcap"]  # no .partial
+    assert _traces(tmp_path) == ["seed0.mcap", "seed1.mcap", "seed2.mcap", "seed3.mcap", "seed4.mcap"]  # no .partial
     assert (tmp_path / "seed3.mcap").is_dir() and not any((tmp_path / "seed3.mcap").iterdir())
 
 
@@ -353,6 +355,16 @@ def test_a_read_only_directory_fails_before_any_seed_runs(tmp_path: Path) -> Non
             run_batch(MAGAZINE, [0], subject="random", max_steps=10, out=out)
     finally:
         out.chmod(0o755)
+
+
+def test_a_directory_without_write_permission_fails_before_any_seed_runs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The same check as above, for a user the directory refuses (root writes anywhere, so it is faked here)."""
+    monkeypatch.setattr(batch_module.os, "access", lambda path, mode: Path(path) != tmp_path)
+    with pytest.raises(BatchError, match=f"cannot write the traces in {tmp_path}: permission denied"):
+        run_batch(MAGAZINE, [0], subject="random", max_steps=10, out=tmp_path)
+    assert _traces(tmp_path) == []
 
 
 def test_max_steps_above_the_protocols_applies_and_resumes(tmp_path: Path) -> None:
