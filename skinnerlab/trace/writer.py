@@ -190,7 +190,15 @@ class _DirectFile:
 
 
 def _open(path: Path, overwrite: bool) -> _DirectFile:
-    """Open ``path`` for writing, creating its directory; exclusively unless ``overwrite``."""
+    """Open ``path`` for writing, creating its directory; exclusively unless ``overwrite``.
+
+    Only a file this writer wrote is ever overwritten (see :mod:`skinnerlab.trace.ownership`); any
+    other file, a link, a directory or a device is refused whatever ``overwrite`` says.
+    """
+    from skinnerlab.outputs import check_output  # needed only when a file is opened
+    from skinnerlab.trace.ownership import written_by_skinnerlab
+
+    check_output(path, force=overwrite, what="an MCAP trace", ours=written_by_skinnerlab, error=TraceError)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         return _DirectFile(path.open("wb" if overwrite else "xb", buffering=0))

@@ -8,6 +8,7 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner
 
+import skinnerlab.batch as batch_module
 import skinnerlab.cli.batch as batch_cli
 from skinnerlab.batch import BatchInterruptedError, BatchResult
 from skinnerlab.cli import app
@@ -130,8 +131,21 @@ def test_an_interrupted_batch_exits_130_with_how_to_resume(
         message = "interrupted after 2 of 5 seeds; run the same command again to resume"
         raise BatchInterruptedError(message, BatchResult("magazine", "random", Path("out"), [0, 1, 2, 3, 4]))
 
-    monkeypatch.setattr(batch_cli, "run_batch", interrupted)
+    monkeypatch.setattr(batch_module, "run_batch", interrupted)  # the command imports it when it runs
     result = runner.invoke(app, ["batch", MAGAZINE, "--seeds", "0..4"])
     assert result.exit_code == 130
     assert "error: interrupted after 2 of 5 seeds; run the same command again to resume" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_a_directory_or_a_non_trace_in_a_seeds_place_is_named_and_kept(runner: CliRunner, in_tmp: Path) -> None:
+    out = in_tmp / "traces"
+    (out / "seed3.mcap").mkdir(parents=True)
+    (out / "seed1.mcap").write_text("notes\n")
+    result = runner.invoke(app, ["batch", MAGAZINE, "--seeds", "1..3", "--out", str(out), "--force", *SHORT])
+    assert result.exit_code == 1
+    assert f"seed 3 failed: {out / 'seed3.mcap'} is a directory" in result.stderr
+    assert f"seed 1 failed: {out / 'seed1.mcap'} exists and is not a trace written by skinnerlab" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert sorted(path.name for path in out.iterdir()) == ["seed1.mcap", "seed2.mcap", "seed3.mcap"]
+    assert (out / "seed1.mcap").read_text() == "notes\n" and read_trace(out / "seed2.mcap").complete
