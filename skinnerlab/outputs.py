@@ -4,9 +4,11 @@ The rules every writing command follows (traces, plots, the schema):
 
 - the output is never one of the command's own inputs (compared as files, so another spelling
   of the same path or a hard link is caught too);
-- an existing output is replaced only when it is a file skinnerlab wrote (a trace, a plot, a
-  schema: each kind recognises its own from the first bytes), and only when asked (``--force``);
-  anything else, a symbolic link, a directory or a device is refused whatever the flags;
+- an existing trace or schema is replaced only when it is a file skinnerlab wrote (each kind
+  recognises its own from the first bytes), and only when asked (``--force``); anything else is
+  refused whatever the flags. A plot is looser, as the issue that set these rules asks: a plot
+  skinnerlab drew is redrawn freely, any other existing image needs ``--force``;
+- a symbolic link, a directory or a device is refused whatever the flags;
 - the new file is written beside the target as ``NAME.partial`` and renamed over it only when it
   is whole, so a failed or killed command leaves the old file as it was.
 """
@@ -61,11 +63,13 @@ def check_output(
     ours: Callable[[Path], bool],
     inputs: Iterable[tuple[Path, str]] = (),
     error: type[SkinnerlabError] = SkinnerlabError,
+    lenient: bool = False,
 ) -> None:
     """Raise ``error`` unless ``path`` may be written: nothing is there, or ``what`` skinnerlab wrote and ``force``.
 
     ``ours(path)`` tells a regular file skinnerlab wrote from any other by reading only its first
-    bytes. The checks run before any work starts, so a refused command costs nothing.
+    bytes. ``lenient`` (plots): ours is replaced without ``force``, and any other regular file with
+    it. The checks run before any work starts, so a refused command costs nothing.
     """
     check_not_input(path, inputs, error)
     reached = _reached(path)
@@ -84,6 +88,12 @@ def check_output(
         raise error(f"{path} is a directory; choose another --out")
     if not stat.S_ISREG(found.st_mode):
         raise error(f"{path} is not a regular file; choose another --out")
+    if lenient:
+        if not force and not ours(reached):
+            raise error(
+                f"{path} exists and is not {what} drawn by skinnerlab; pass --force to replace it, or choose another --out"
+            )
+        return
     if not ours(reached):
         raise error(
             f"{path} exists and is not {what} written by skinnerlab; it is never replaced, whatever the flags: "

@@ -6,9 +6,10 @@ canvas, never pyplot's global state, so they work headless, in threads and insid
 without changing the backend. Each returns the figure it saved, for tests and restyling.
 
 Every image is marked as skinnerlab's (PNG text ``Software: skinnerlab <version>``, the SVG's
-creator in its metadata), so an existing plot is recognised from its first bytes: only such a
-plot is replaced, and only with ``force``; any other file, or one of the plot's own input traces,
-is refused. The image is written beside its target as ``NAME.partial`` and renamed when whole.
+creator in its metadata), so an existing plot is recognised from its first bytes: such a plot is
+redrawn freely, any other existing file needs ``force``, and one of the plot's own input traces, a
+link or a directory is refused. The image is written beside its target as ``NAME.partial`` and
+renamed when whole.
 """
 
 from __future__ import annotations
@@ -129,11 +130,16 @@ def _png_software(head: bytes) -> str:
 
 def check_plot_target(path: Path | str, *, force: bool = False, inputs: Iterable[Path] = ()) -> Path:
     """Refuse a plot file before anything is drawn: a suffix we cannot write, one of the ``inputs``
-    (the traces plotted), or an existing file that is not a plot of ours (or is, without ``force``)."""
+    (the traces plotted), or an existing file that is not a plot of ours, without ``force``."""
     path = Path(path)
     plot_format(path)
     check_output(
-        path, force=force, what="a plot", ours=is_skinnerlab_plot, inputs=[(p, "an input trace") for p in inputs]
+        path,
+        force=force,
+        what="a plot",
+        ours=is_skinnerlab_plot,
+        inputs=[(p, "an input trace") for p in inputs],
+        lenient=True,
     )
     return path
 

@@ -188,26 +188,37 @@ def test_plots_are_marked_and_recognised_as_ours(tmp_path: Path, suffix: str) ->
     assert not plots.is_skinnerlab_plot(tmp_path / f"text{suffix}")
 
 
-@pytest.mark.parametrize("force", [False, True])
-def test_a_file_that_is_not_our_plot_is_never_replaced(tmp_path: Path, force: bool) -> None:
+def test_a_file_that_is_not_our_plot_needs_force(tmp_path: Path) -> None:
     for name, data in [("notes.png", b"my notes"), ("photo.png", PNG + b"\x00" * 64), ("figure.svg", b"<svg/>")]:
         path = tmp_path / name
         path.write_bytes(data)
-        with pytest.raises(SkinnerlabError, match="is not a plot written by skinnerlab; it is never replaced"):
-            plots.merit_demerit(path, force=force)
+        with pytest.raises(SkinnerlabError, match="is not a plot drawn by skinnerlab; pass --force to replace it"):
+            plots.merit_demerit(path)
         assert path.read_bytes() == data
+        plots.merit_demerit(path, force=True)  # the user's explicit request
+        assert plots.is_skinnerlab_plot(path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["figure.svg", "notes.png", "photo.png"]
 
 
-def test_our_plot_is_replaced_only_with_force(traces: list[Trace], tmp_path: Path) -> None:
+def test_our_plot_is_redrawn_without_force(traces: list[Trace], tmp_path: Path) -> None:
     path = tmp_path / "cr.png"
     plots.cumulative_record(traces[0], path)
     before = path.read_bytes()
-    with pytest.raises(SkinnerlabError, match="already exists; pass --force"):
-        plots.cumulative_record(traces[1], path)
-    assert path.read_bytes() == before
-    plots.cumulative_record(traces[1], path, force=True)
+    plots.cumulative_record(traces[1], path)
     assert path.read_bytes() != before and plots.is_skinnerlab_plot(path)
+
+
+def test_links_and_directories_are_never_a_plot(tmp_path: Path) -> None:
+    target = tmp_path / "elsewhere.png"
+    target.write_bytes(b"my notes")
+    link = tmp_path / "link.png"
+    link.symlink_to(target)
+    folder = tmp_path / "folder.svg"
+    folder.mkdir()
+    for path, message in [(link, "is a symbolic link"), (folder, "is a directory")]:
+        with pytest.raises(SkinnerlabError, match=message):
+            plots.merit_demerit(path, force=True)
+    assert target.read_bytes() == b"my notes" and folder.is_dir()
 
 
 def test_a_plot_never_goes_over_its_input_trace(traces: list[Trace], tmp_path: Path) -> None:

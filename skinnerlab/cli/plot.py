@@ -26,7 +26,13 @@ Out = Annotated[
     typer.Option("--out", "-o", metavar="FILE", help="The plot to write: a .png or .svg file.", show_default=False),
 ]
 Run = Annotated[Path, typer.Argument(metavar="RUN.mcap", help="The trace.", show_default=False)]
-Force = Annotated[bool, typer.Option("--force", help="Replace an existing plot that skinnerlab drew.")]
+Force = Annotated[
+    bool,
+    typer.Option(
+        "--force",
+        help="Replace an existing file that is not a plot skinnerlab drew (its own plots are redrawn freely).",
+    ),
+]
 
 
 def _load(path: Path) -> Trace:

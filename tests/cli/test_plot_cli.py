@@ -114,20 +114,18 @@ def test_help(runner: CliRunner) -> None:
     assert "plot" in result.stdout
 
 
-def test_an_existing_file_needs_force_and_only_our_plots_are_replaced(
-    runner: CliRunner, runs: Path, tmp_path: Path
-) -> None:
+def test_our_plots_are_redrawn_and_any_other_file_needs_force(runner: CliRunner, runs: Path, tmp_path: Path) -> None:
     out = tmp_path / "plot.png"
     assert runner.invoke(app, ["plot", "merit", "--out", str(out)]).exit_code == 0
-    again = runner.invoke(app, ["plot", "merit", "--rate", "0.3", "--out", str(out)])
-    assert again.exit_code == 1 and f"error: {out} already exists; pass --force" in again.stderr
-    assert runner.invoke(app, ["plot", "merit", "--rate", "0.3", "--out", str(out), "--force"]).exit_code == 0
-    notes = tmp_path / "notes.svg"
-    notes.write_text("<svg>my own drawing</svg>")
+    assert runner.invoke(app, ["plot", "merit", "--rate", "0.3", "--out", str(out)]).exit_code == 0
     trace = str(runs / "dmts-seed0.mcap")
     for arguments in (["merit"], ["cumulative", trace], ["predictors", trace], ["learning-curve", str(runs)]):
-        result = runner.invoke(app, ["plot", *arguments, "--out", str(notes), "--force"])
+        notes = tmp_path / "notes.svg"
+        notes.write_text("<svg>my own drawing</svg>")
+        result = runner.invoke(app, ["plot", *arguments, "--out", str(notes)])
         assert result.exit_code == 1, arguments
-        assert "is not a plot written by skinnerlab; it is never replaced" in result.stderr
+        assert f"error: {notes} exists and is not a plot drawn by skinnerlab; pass --force" in result.stderr
         assert "Traceback" not in result.stderr
-    assert notes.read_text() == "<svg>my own drawing</svg>"
+        assert notes.read_text() == "<svg>my own drawing</svg>"
+        assert runner.invoke(app, ["plot", *arguments, "--out", str(notes), "--force"]).exit_code == 0, arguments
+        assert "my own drawing" not in notes.read_text()
