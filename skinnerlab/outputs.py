@@ -91,7 +91,8 @@ def check_output(
     if lenient:
         if not force and not ours(reached):
             raise error(
-                f"{path} exists and is not {what} drawn by skinnerlab; pass --force to replace it, or choose another --out"
+                f"{path} exists and is not {what} drawn by skinnerlab; "
+                "pass --force to replace it, or choose another --out"
             )
         return
     if not ours(reached):

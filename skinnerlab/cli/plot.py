@@ -30,7 +30,7 @@ Force = Annotated[
     bool,
     typer.Option(
         "--force",
-        help="Replace an existing file that is not a plot skinnerlab drew (its own plots are redrawn freely).",
+        help="Replace an existing file that is not a plot skinnerlab drew.",
     ),
 ]
 
