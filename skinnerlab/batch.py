@@ -28,6 +28,7 @@ from types import FrameType
 from typing import Literal
 
 from skinnerlab.errors import SkinnerlabError, TraceError
+from skinnerlab.language.limits import check_integer
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, read_protocol
 from skinnerlab.run import (
@@ -61,6 +62,9 @@ Status = Literal["done", "skipped", "failed"]
 
 SEEDS_FORM = "expected seeds such as 1..20, 3, 1,4,7 or 1..5,9 (ranges A..B include both ends, A <= B)"
 """What ``parse_seeds`` accepts, quoted in its errors."""
+
+MAX_SEEDS = 100_000
+"""The most seeds one batch takes (a grid of settings over seeds is a sweep's job)."""
 
 
 class BatchError(SkinnerlabError):
@@ -157,13 +161,23 @@ def parse_seeds(text: str) -> list[int]:
     for part in parts:
         first, dots, last = part.partition("..")
         bounds = (first.strip(), last.strip()) if dots else (part,)
-        if not all(bound.isdigit() for bound in bounds):  # also rejects signs: seeds are counted from 0
-            raise BatchError(f"bad seeds {part!r} in {text!r}: {SEEDS_FORM}")
-        low, high = int(bounds[0]), int(bounds[-1])
+        if not all(bound.isascii() and bound.isdigit() for bound in bounds):  # no signs: seeds count from 0
+            raise BatchError(f"bad seeds {_shown(part)!r} in {_shown(text)!r}: {SEEDS_FORM}")
+        try:
+            low, high = (check_integer(bound, "the seed") for bound in (bounds[0], bounds[-1]))
+        except ValueError as error:
+            raise BatchError(f"{error} (in {_shown(part)!r})") from None
         if low > high:
             raise BatchError(f"the range {part!r} is empty (it runs backwards): {SEEDS_FORM}")
+        if high - low + 1 > MAX_SEEDS - len(seeds):
+            raise BatchError(f"{_shown(text)!r} names more than {MAX_SEEDS:,} seeds, more than one batch runs")
         seeds.update(dict.fromkeys(range(low, high + 1)))
     return list(seeds)
+
+
+def _shown(text: str) -> str:
+    """Text as an error quotes it: shortened when it is very long."""
+    return text if len(text) <= 60 else f"{text[:40]}...{text[-12:]}"
 
 
 def trace_name(seed: int) -> str:

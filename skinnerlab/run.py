@@ -27,6 +27,7 @@ from pathlib import Path
 
 from skinnerlab.engine import ListSink, NullSink, RecordSink, simulate
 from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.language.limits import MAX_INTEGER, shown_number
 from skinnerlab.outputs import check_output, clear_partial, partial_path
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override
 from skinnerlab.protocol.model import Protocol
@@ -201,8 +202,9 @@ def run_protocol(
         loaded = load_protocol(protocol, extra)
     model = loaded.protocol
     seed = model.seed if seed is None else seed
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise SkinnerlabError(f"a seed is a whole number ≥ 0, not {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_INTEGER:
+        shown = shown_number(str(seed)) if isinstance(seed, int) else repr(seed)
+        raise SkinnerlabError(f"a seed is a whole number from 0 to {MAX_INTEGER:,}, not {shown}")
     limit = applied_max_steps(model, max_steps)
     records = ListSink() if keep_records else None
     path: Path | None = None

@@ -78,6 +78,29 @@ def test_parse_seeds_rejects_bad_text_with_the_expected_form(text: str, message:
     assert "1..20" in str(caught.value) and "1,4,7" in str(caught.value)
 
 
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("1.." + "9" * 5000, "the seed 9999999999...999999 (5,000 digits) is too large"),
+        ("9" * 5000, "(5,000 digits) is too large"),
+        (f"{2**63}", "is too large; at most 9,223,372,036,854,775,807"),
+        ("1..10000000000", "names more than 100,000 seeds"),
+        ("1..60000,70000..130000", "names more than 100,000 seeds"),
+        ("²", "bad seeds '²'"),  # a digit to str.isdigit, not to int()
+    ],
+)
+def test_parse_seeds_bounds_the_seeds_and_their_count(text: str, message: str) -> None:
+    with pytest.raises(BatchError) as caught:
+        parse_seeds(text)
+    assert message in str(caught.value)
+    assert len(str(caught.value)) < 300  # a huge text is quoted shortened
+
+
+def test_parse_seeds_takes_the_largest_seed_and_the_most_seeds() -> None:
+    assert parse_seeds(f"{2**63 - 1}") == [2**63 - 1]
+    assert len(parse_seeds("1..100000")) == 100_000
+
+
 # --- a batch is the same as single runs --------------------------------------------------------
 
 

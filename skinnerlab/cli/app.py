@@ -26,7 +26,7 @@ __all__ = ["OverridesOption", "ProtocolArgument", "SubjectOption", "app", "fail"
 
 #: Options that several commands share, declared once.
 ProtocolArgument = Annotated[
-    Path, typer.Argument(help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)
+    Path, typer.Argument(metavar="PROTOCOL", help="The protocol file, e.g. protocols/dmts.yaml.", show_default=False)
 ]
 SubjectOption = Annotated[
     str | None,

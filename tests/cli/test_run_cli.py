@@ -298,3 +298,16 @@ def test_a_bad_max_steps_from_python_is_an_error_before_anything_runs(tmp_path: 
     with pytest.raises(SkinnerlabError, match="max_steps is a whole number"):
         run_batch(DMTS, [0], max_steps=limit, out=tmp_path / "batch")  # type: ignore[arg-type]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_seed_too_large_for_a_trace_is_a_worded_error(runner: CliRunner, in_tmp: Path) -> None:
+    result = runner.invoke(app, ["run", str(DMTS), "--seed", str(2**63), "--max-steps", "5"])
+    assert result.exit_code == 1
+    assert (
+        result.stderr
+        == "error: a seed is a whole number from 0 to 9,223,372,036,854,775,807, not 9223372036854775808\n"
+    )
+    assert not (in_tmp / "runs").exists() or not any((in_tmp / "runs").iterdir())
+    result = runner.invoke(app, ["run", str(DMTS), "--seed", "9" * 5000])  # past what the option parser reads
+    assert result.exit_code == 2 and "Invalid value for '--seed'" in result.stderr
+    assert "Traceback" not in result.stderr and len(result.stderr) < 2000
