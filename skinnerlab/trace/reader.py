@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import gc
 import io
+import os
+import stat
 import struct
 import zlib
 from collections import Counter
@@ -53,16 +55,14 @@ from skinnerlab.records import (
     StepRecord,
     TrialRecord,
 )
+from skinnerlab.trace.layout import MAGIC
 
 try:  # the compression library mcap itself uses; its errors are not McapErrors
     from zstandard import ZstdError
 except ImportError:  # pragma: no cover - mcap depends on zstandard
     ZstdError = ValueError  # type: ignore[assignment,misc]
 
-__all__ = ["MAGIC", "Trace", "iter_records", "read_trace"]
-
-MAGIC = b"\x89MCAP0\r\n"
-"""The eight bytes every MCAP file starts (and, when finished, ends) with."""
+__all__ = ["MAGIC", "Trace", "check_trace_file", "iter_records", "read_trace"]
 
 _DAMAGE: tuple[type[BaseException], ...] = (
     McapError,
@@ -122,7 +122,10 @@ class _Scan:
     metadata: dict[str, dict[str, str]] = field(default_factory=dict)
     attachments: dict[str, bytes] = field(default_factory=dict)
     topics: set[str] = field(default_factory=set)
-    messages: list[tuple[str | None, bytes]] = field(default_factory=list)
+    messages: list[tuple[str | None, int, int, bytes]] = field(default_factory=list)
+    """``(topic, log_time, sequence, payload)`` in file order."""
+    mixed: bool = False
+    """Some chunk holds steps and other records (the layout before steps had chunks of their own)."""
     finished: bool = False
     """The footer was reached: nothing was lost."""
     damage: str | None = None
@@ -177,11 +180,13 @@ def _load(path: Path) -> tuple[_Scan, list[Record], list[str]]:
             raise TraceError(f"{path} is a damaged MCAP file: no skinnerlab run could be recovered from it")
         raise TraceError(f"{path} is an MCAP file but not a skinnerlab trace (no 'run' metadata, no /step topic)")
 
+    if not scan.mixed:  # steps and events in separate chunks: log time, then the order written
+        scan.messages.sort(key=lambda message: (message[1], message[2]))
     records: list[Record] = []
     unknown: Counter[str] = Counter()
     undecodable: Counter[str] = Counter()
     with _gc_paused():
-        for topic, payload in scan.messages:
+        for topic, _, _, payload in scan.messages:
             decode = _BY_TOPIC.get(topic) if topic is not None else None
             if decode is None:
                 unknown[topic or "(no channel)"] += 1
@@ -224,14 +229,48 @@ def _gc_paused() -> Iterator[None]:
             gc.enable()
 
 
-def _read_bytes(path: Path) -> bytes:
-    """The file's bytes, or a TraceError saying why they cannot be read."""
+def check_trace_file(path: Path) -> int:
+    """The size of a regular file that starts with the MCAP magic, or a TraceError saying what it is instead.
+
+    Reads only the first bytes: a FIFO, a device such as /dev/zero or a huge file of something else
+    is refused without being read whole (or waited on).
+    """
     try:
-        return path.read_bytes()
+        info = path.stat()
+        if stat.S_ISDIR(info.st_mode):
+            raise TraceError(f"{path} is a directory, not a trace file")
+        if not stat.S_ISREG(info.st_mode):
+            raise TraceError(f"{path} is {_file_kind(info.st_mode)}, not a trace file")
+        with path.open("rb") as stream:
+            start = stream.read(len(MAGIC))
+            size = os.fstat(stream.fileno()).st_size
     except FileNotFoundError:
         raise TraceError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise TraceError(f"{path} is a directory, not a trace file") from None
+    except OSError as error:
+        raise TraceError(f"cannot read {path}: {error.strerror or error}") from None
+    if start != MAGIC:
+        raise TraceError(f"{path} is not an MCAP trace file")
+    return size
+
+
+def _file_kind(mode: int) -> str:
+    """What a file that is neither regular nor a directory is, in words."""
+    if stat.S_ISFIFO(mode):
+        return "a pipe (FIFO)"
+    if stat.S_ISCHR(mode):
+        return "a character device"
+    if stat.S_ISBLK(mode):
+        return "a block device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def _read_bytes(path: Path) -> bytes:
+    """The bytes of a trace file (checked first, see :func:`check_trace_file`), or a TraceError."""
+    check_trace_file(path)
+    try:
+        return path.read_bytes()
     except OSError as error:
         raise TraceError(f"cannot read {path}: {error.strerror or error}") from None
 
@@ -248,8 +287,14 @@ def _scan_indexed(data: bytes) -> _Scan:
     scan.metadata = {record.name: dict(record.metadata) for record in reader.iter_metadata()}
     scan.attachments = {record.name: record.data for record in reader.iter_attachments()}
     scan.topics = {channel.topic for channel in summary.channels.values()}
+    steps = {channel.id for channel in summary.channels.values() if channel.topic == StepRecord.topic}
+    scan.mixed = any(
+        steps & index.message_index_offsets.keys() and index.message_index_offsets.keys() - steps
+        for index in summary.chunk_indexes
+    )
     scan.messages = [
-        (channel.topic, message.data) for _, channel, message in reader.iter_messages(log_time_order=False)
+        (channel.topic, message.log_time, message.sequence, message.data)
+        for _, channel, message in reader.iter_messages(log_time_order=False)
     ]
     if summary.statistics is not None and summary.statistics.message_count != len(scan.messages):
         raise McapError("message count does not match the statistics")
@@ -279,9 +324,12 @@ def _scan_linear(data: bytes) -> _Scan:
             body = data[position + 9 : end]
             record = _parse_record(opcode, body)
             items = breakup_chunk(record, validate_crc=True) if isinstance(record, Chunk) else (record,)
+            topics_in_chunk = set()
             for item in items:
                 if isinstance(item, Message):
-                    scan.messages.append((channels.get(item.channel_id), item.data))
+                    topic = channels.get(item.channel_id)
+                    topics_in_chunk.add(topic == StepRecord.topic)
+                    scan.messages.append((topic, item.log_time, item.sequence, item.data))
                 elif isinstance(item, Channel):
                     channels[item.id] = item.topic
                     scan.topics.add(item.topic)
@@ -295,6 +343,7 @@ def _scan_linear(data: bytes) -> _Scan:
                     if data[end:] != MAGIC:
                         raise McapError("no magic after the footer")
                     scan.finished = True
+            scan.mixed = scan.mixed or len(topics_in_chunk) > 1
             position = end
     except _DAMAGE:
         ended = size > 2 * len(MAGIC) and data.endswith(MAGIC)  # a finished file, damaged since

@@ -2,7 +2,9 @@
 
 The file is self-describing for Foxglove and the ``mcap`` CLI, and deterministic: the same records
 and metadata give the same bytes (no wall-clock anywhere; one simulated step is one second of log
-time). Metadata and attachments are written first, outside chunks, so they survive a crash.
+time). Metadata and attachments are written first, outside chunks, so they survive a crash. Steps
+and the other records go in separate chunks (see :mod:`skinnerlab.trace.layout`), and each
+message's ``sequence`` is its place in the order written, so readers can restore that order.
 """
 
 from __future__ import annotations
@@ -14,10 +16,10 @@ from types import TracebackType
 from typing import IO, cast
 
 from mcap.well_known import MessageEncoding, SchemaEncoding
-from mcap.writer import CompressionType, Writer
 
 from skinnerlab.errors import TraceError
-from skinnerlab.records import RECORD_TYPES, Record
+from skinnerlab.records import RECORD_TYPES, Record, StepRecord
+from skinnerlab.trace.layout import SEQUENCE_MODULUS, SplitWriter
 
 __all__ = ["NS_PER_STEP", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
 
@@ -63,11 +65,11 @@ class TraceWriter:
         self._stream = _open(self.path, overwrite)
         self._closed = False
         try:
-            self._writer = Writer(
+            self._writer = SplitWriter(
                 cast("IO[bytes]", self._stream),
                 chunk_size=chunk_size,
-                compression=CompressionType.ZSTD,
-                enable_data_crcs=True,  # lets the reader notice damaged metadata or attachments
+                bulk_topics={StepRecord.topic},
+                data_crc=True,  # lets the reader notice damaged metadata or attachments
             )
             self._writer.start(profile="", library=library_name())
             for name in sorted(metadata):
@@ -76,7 +78,6 @@ class TraceWriter:
             for name, media_type, data in attachments:
                 self._writer.add_attachment(create_time=0, log_time=0, name=name, media_type=media_type, data=data)
             self._channels: dict[type[Record], int] = {}
-            self._sequences: dict[type[Record], int] = {}
             for cls in RECORD_TYPES:
                 schema_id = self._writer.register_schema(
                     name=SCHEMA_PREFIX + cls.__name__, encoding=SchemaEncoding.JSONSchema, data=schema_bytes(cls)
@@ -84,7 +85,6 @@ class TraceWriter:
                 self._channels[cls] = self._writer.register_channel(
                     topic=cls.topic, message_encoding=MessageEncoding.JSON, schema_id=schema_id
                 )
-                self._sequences[cls] = 0
         except BaseException:
             self._stream.close()
             raise
@@ -106,14 +106,12 @@ class TraceWriter:
             raise ValueError(f"records must come in nondecreasing t: {cls.__name__} at t={t} after t={self._last_t}")
         self._last_t = t
         ns = t * NS_PER_STEP
-        sequence = self._sequences[cls]
-        self._sequences[cls] = sequence + 1
         self._writer.add_message(
             channel_id=channel,
             log_time=ns,
             publish_time=ns,
             data=record.__pydantic_serializer__.to_json(record),
-            sequence=sequence,
+            sequence=self.count % SEQUENCE_MODULUS,
         )
         self.count += 1
 

@@ -202,7 +202,8 @@ def test_a_truncated_trace_warns_on_stderr(runner: CliRunner, tmp_path: Path) ->
         summary = make_reader(stream).get_summary()
     assert summary is not None
     data = whole.read_bytes()
-    chunk = summary.chunk_indexes[0]
+    step_channel = next(channel.id for channel in summary.channels.values() if channel.topic == "/step")
+    chunk = next(index for index in summary.chunk_indexes if step_channel in index.message_index_offsets)
     for end, steps in [
         (chunk.chunk_start_offset + chunk.chunk_length, "9 steps up to step 8"),
         (chunk.chunk_start_offset, "0 steps"),

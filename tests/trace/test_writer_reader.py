@@ -214,11 +214,12 @@ def test_foxglove_facts(tmp_path: Path) -> None:
         document = json.loads(schema.data)
         assert document["type"] == "object"
         assert document == cls.model_json_schema()
-    sequences: dict[str, int] = {}
-    for (_, channel, message), record in zip(messages, records, strict=True):
+    # Steps and events sit in separate chunks; the sequence is the file-wide order written.
+    messages.sort(key=lambda item: (item[2].log_time, item[2].sequence))
+    for number, ((_, channel, message), record) in enumerate(zip(messages, records, strict=True)):
+        assert channel.topic == type(record).topic
         assert message.log_time == message.publish_time == record.t * 1_000_000_000
-        assert message.sequence == sequences.get(channel.topic, 0)
-        sequences[channel.topic] = message.sequence + 1
+        assert message.sequence == number
         payload = json.loads(message.data)
         assert list(payload) == list(type(record).model_fields)  # keys in field order
         assert payload["t"] == record.t
