@@ -1,18 +1,27 @@
-"""``skinnerlab trace ...``: look into a run's MCAP trace as the paper's tables and a summary."""
+"""``skinnerlab trace ...``: look into a run's MCAP trace as the paper's tables and a summary.
+
+The trace modules (mcap, pydantic) are imported inside the commands, so that ``skinnerlab --help``
+and the other commands do not pay for them. Each command opens the trace through its index and
+reads only what it prints, so it takes about as long on a run of a million steps as on a short one.
+"""
 
 from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, TypeVar
 
 import typer
 
 from skinnerlab.cli.app import app, reports_errors
 from skinnerlab.errors import TraceError
-from skinnerlab.trace import Trace, figure5, figure6, predictors_table, read_trace, summary, summary_table
-from skinnerlab.trace.across import expand_runs, summarize_traces, summary_table_across
+
+if TYPE_CHECKING:
+    from skinnerlab.trace import TraceLike
+
+T = TypeVar("T")
 
 trace_app = typer.Typer(
     help="Inspect the MCAP trace of a run: steps and predictors as in the paper's Figures 4-6, and a summary.",
@@ -48,12 +57,15 @@ def _parse_steps(text: str) -> tuple[int, int]:
     return bounds
 
 
-def _load(path: Path) -> Trace:
-    """Read the trace and print its warnings (a truncated file, say) on stderr."""
-    trace = read_trace(path)
+def _compute(path: Path, compute: Callable[[TraceLike], T]) -> T:
+    """``compute`` on the trace opened through its index (or read whole if damaged); its warnings
+    (a truncated file, say) go to stderr."""
+    from skinnerlab.trace import with_trace
+
+    result, trace = with_trace(path, compute)
     for warning in trace.warnings:
         print(f"warning: {path}: {warning}", file=sys.stderr)
-    return trace
+    return result
 
 
 @trace_app.command("view")
@@ -73,11 +85,14 @@ def view(
     """Print a trial step by step (Figure 5), then the predictors it applied (Figure 6)."""
     if trial is not None and steps is not None:
         raise typer.BadParameter("give --trial or --steps, not both", param_hint="'--trial' / '--steps'")
+    from skinnerlab.trace import figure5, figure6
+
     bounds = _parse_steps(steps) if steps is not None else None
-    trace = _load(path if path is not None else _newest_run())
-    print(figure5(trace, trial=trial, steps=bounds))
-    print()
-    print(figure6(trace, trial=trial, steps=bounds))
+
+    def tables(trace: TraceLike) -> str:
+        return figure5(trace, trial=trial, steps=bounds) + "\n\n" + figure6(trace, trial=trial, steps=bounds)
+
+    print(_compute(path if path is not None else _newest_run(), tables))
 
 
 @trace_app.command("predictors")
@@ -89,7 +104,9 @@ def predictors(
     ] = None,
 ) -> None:
     """Print the predictors alive at the end (or at --at STEP), grouped by consequent (Figure 4)."""
-    print(predictors_table(_load(path), at=at))
+    from skinnerlab.trace import predictors_table
+
+    print(_compute(path, lambda trace: predictors_table(trace, at=at)))
 
 
 @trace_app.command("summary")
@@ -102,15 +119,40 @@ def summary_command(
         ),
     ],
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    protocol: Annotated[
+        str | None,
+        typer.Option(
+            "--protocol",
+            metavar="NAME",
+            help="Summarize only the traces of this protocol (needed when DIR holds several).",
+            show_default=False,
+        ),
+    ] = None,
 ) -> None:
-    """Print a run's figures per stage (trials, steps, reinforcers, outcomes, accuracy), or a DIR's across seeds."""
+    """Print a run's figures per stage (trials, steps, reinforcers, outcomes, accuracy), or a DIR's across seeds.
+
+    The first line names the protocol; a DIR holding traces of several protocols is refused unless
+    --protocol picks one.
+    """
+    from skinnerlab.trace import summary, summary_table
+    from skinnerlab.trace.across import expand_runs, summarize_traces, summary_table_across
+
     if path.is_dir():
-        data = summarize_traces(expand_runs([path]))
+        skipped: list[dict[str, str]] = []
+        paths = expand_runs([path], skipped=skipped)
+        for item in skipped:
+            print(f"warning: skipped {item['path']}: {item['reason']}", file=sys.stderr)
+        data = summarize_traces(paths, protocol=protocol, skipped=skipped)
         for item in data["warnings"]:
             print(f"warning: {item['path']}: {item['warning']}", file=sys.stderr)
+        if data["excluded"]:
+            left = ", ".join(f"{Path(item['path']).name} ({item['protocol']})" for item in data["excluded"])
+            print(f"note: left out the traces of other protocols: {left}", file=sys.stderr)
         if not data["traces"]:
             raise TraceError(f"no trace in {path} could be read: {data['unreadable'][0]['error']}")
         print(json.dumps(data, indent=2) if as_json else summary_table_across(data))
         return
-    figures = summary(_load(path))
+    figures = _compute(path, summary)
+    if protocol is not None and figures["protocol"] != protocol:
+        raise TraceError(f"{path} is a trace of protocol '{figures['protocol'] or '?'}', not '{protocol}'")
     print(json.dumps(figures, indent=2) if as_json else summary_table(figures))

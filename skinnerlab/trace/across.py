@@ -1,38 +1,89 @@
 """Summaries across seeds: many traces of one protocol in a few figures per stage.
 
-``summarize_traces`` reads each trace (one that cannot be read is listed, not fatal) and gives, per
-stage in protocol order, the median and range of trials, steps and accuracy over the last 20
-trials, the predictors created, and how many seeds completed every stage; ``summary_table_across``
-prints it as plain aligned text. The batch runner prints it at the end; ``trace summary DIR``
-recomputes it from the traces on disk.
+``summarize_traces`` reads each trace through its index (one that cannot be read is listed, not
+fatal) and gives, per stage in protocol order, the median and range of trials, steps and accuracy
+over the last 20 trials, the predictors created, and how many seeds completed every stage;
+``summary_table_across`` prints it as plain aligned text. The batch runner prints it at the end;
+``trace summary DIR`` recomputes it from the traces on disk. Traces of several protocols are not
+mixed: they are refused (:class:`MixedProtocolsError`) unless one protocol is chosen, and the
+traces of the others are then listed as left out. Entries of a directory that are not files
+(a directory named ``seed3.mcap``, a pipe) are listed as skipped, with why.
 """
 
 from __future__ import annotations
 
 import json
+import stat
 import statistics
 from collections import Counter
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from skinnerlab.errors import SkinnerlabError, TraceError
-from skinnerlab.trace.reader import Trace, read_trace
-from skinnerlab.trace.tables import LAST_TRIALS, accuracy, summary
+from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.trace.indexed import with_trace
+from skinnerlab.trace.reader import file_kind
+from skinnerlab.trace.tables import LAST_TRIALS, accuracy, last_trials_of_stage, summary
 
-__all__ = ["expand_runs", "protocol_stages", "summarize_traces", "summary_table_across"]
+if TYPE_CHECKING:
+    from skinnerlab.trace.indexed import TraceLike as Trace
+
+__all__ = [
+    "MixedProtocolsError",
+    "expand_runs",
+    "not_a_file",
+    "protocol_stages",
+    "summarize_traces",
+    "summary_table_across",
+]
 
 Number = int | float
+UNKNOWN_PROTOCOL = "?"
+"""How a trace without a protocol name in its ``run`` metadata is counted and listed."""
 
 
-def expand_runs(paths: Iterable[Path | str]) -> list[Path]:
-    """Trace files named, with each directory replaced by its ``*.mcap`` files in sorted order."""
+class MixedProtocolsError(TraceError):
+    """The traces to summarize are of more than one protocol, and none was chosen."""
+
+
+def not_a_file(path: Path) -> str | None:
+    """Why a directory entry named like a trace is not a trace file (a directory, a pipe...), or None."""
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        return "a broken symbolic link" if path.is_symlink() else "no such file"
+    except OSError as error:
+        return f"cannot be read: {error.strerror or error}"
+    if stat.S_ISREG(mode):
+        return None
+    if stat.S_ISDIR(mode):
+        return "a directory, not a trace file"
+    return f"{file_kind(mode)}, not a trace file"
+
+
+def expand_runs(paths: Iterable[Path | str], *, skipped: list[dict[str, str]] | None = None) -> list[Path]:
+    """Trace files named, with each directory replaced by its ``*.mcap`` files in sorted order.
+
+    An entry of a directory that is no file (a directory named ``seed3.mcap``, say) is left out,
+    and listed in ``skipped`` as ``{"path", "reason"}``.
+    """
     found: list[Path] = []
     for path in map(Path, paths):
         if path.is_dir():
-            inside = sorted(item for item in path.glob("*.mcap") if item.is_file())
+            inside = []
+            passed = []
+            for item in sorted(path.glob("*.mcap")):
+                why = not_a_file(item)
+                if why is None:
+                    inside.append(item)
+                else:
+                    passed.append({"path": str(item), "reason": why})
+            if skipped is not None:
+                skipped.extend(passed)
             if not inside:
-                raise TraceError(f"{path} holds no *.mcap traces")
+                others = "; ".join(f"skipped {item['path']}: {item['reason']}" for item in passed)
+                raise TraceError(f"{path} holds no *.mcap traces" + (f" ({others})" if others else ""))
             found.extend(inside)
         else:
             found.append(path)
@@ -62,43 +113,104 @@ def _spread(values: Sequence[Number | None]) -> dict[str, Number | None]:
     return {"median": median, "min": min(known), "max": max(known)}
 
 
-def _stage_order(traces: Sequence[Trace]) -> list[str]:
+@dataclass
+class _Seen:
+    """What the summary across seeds keeps of one trace (not its steps, so memory stays small)."""
+
+    path: Path
+    figures: dict[str, Any]
+    last: dict[str, float | None]
+    """Per stage, the accuracy over its last 20 trials in the run."""
+    protocol_stages: list[str] | None
+    ended: set[str]
+    reason: str | None
+    warnings: list[str]
+
+    @property
+    def protocol(self) -> str:
+        """The protocol's name from the run metadata, or ``?``."""
+        return str(self.figures["protocol"] or UNKNOWN_PROTOCOL)
+
+
+def _see(path: Path | str) -> _Seen:
+    """Read one trace through its index and keep its summary and what the figures across seeds need."""
+
+    def compute(trace: Trace) -> tuple[dict[str, Any], dict[str, float | None]]:
+        figures = summary(trace)
+        names = dict.fromkeys(stage["name"] for stage in figures["stages"])
+        return figures, {name: accuracy(last_trials_of_stage(trace, name, LAST_TRIALS)) for name in names}
+
+    (figures, last), trace = with_trace(path, compute)
+    return _Seen(
+        Path(path),
+        figures,
+        last,
+        protocol_stages(trace),
+        {stage.stage for stage in trace.stages},
+        trace.run.reason if trace.run is not None else None,
+        list(trace.warnings),
+    )
+
+
+def _stage_order(seen: Sequence[_Seen]) -> list[str]:
     """Stage names in protocol order: the attached protocol's, then any others in order of appearance."""
     order: dict[str, None] = {}
-    for trace in traces:
-        for name in protocol_stages(trace) or []:
+    for trace in seen:
+        for name in trace.protocol_stages or []:
             order.setdefault(name)
-    for trace in traces:
-        for stage in trace.stages:
-            order.setdefault(stage.stage)
-        for step in trace.steps:  # a stage still running when a killed run's trace ends
-            order.setdefault(step.stage)
+    for trace in seen:  # stages ended, then a stage still running when a killed run's trace ends
+        for stage in trace.figures["stages"]:
+            order.setdefault(stage["name"])
     return list(order)
 
 
-def _completed_every_stage(trace: Trace, expected: Sequence[str]) -> bool:
+def _completed_every_stage(trace: _Seen, expected: Sequence[str]) -> bool:
     """The run completed, and every stage of its protocol has a StageRecord."""
-    if trace.run is None or trace.run.reason != "completed":
+    if trace.reason != "completed":
         return False
-    ended = {stage.stage for stage in trace.stages}
-    return set(protocol_stages(trace) or expected) <= ended
+    return set(trace.protocol_stages or expected) <= trace.ended
 
 
-def summarize_traces(paths: Sequence[Path | str]) -> dict[str, Any]:
+def _choose_protocol(seen: list[_Seen], protocol: str | None) -> tuple[list[_Seen], list[dict[str, str]]]:
+    """The traces of one protocol, and the others as ``{"path", "protocol"}``; a mixture needs a choice."""
+    counts = Counter(trace.protocol for trace in seen)
+    if protocol is None:
+        if len(counts) <= 1:
+            return seen, []
+        listed = ", ".join(f"{name} ({count} trace{'s' * (count != 1)})" for name, count in sorted(counts.items()))
+        raise MixedProtocolsError(
+            f"the traces are of {len(counts)} protocols, {listed}; summarize one at a time with --protocol NAME"
+        )
+    if protocol not in counts:
+        found = ", ".join(sorted(counts)) or "none"
+        raise TraceError(
+            f"no trace of protocol '{protocol}' (the traces are of: {found})" + did_you_mean(protocol, counts)
+        )
+    chosen = [trace for trace in seen if trace.protocol == protocol]
+    others = [{"path": str(trace.path), "protocol": trace.protocol} for trace in seen if trace.protocol != protocol]
+    return chosen, others
+
+
+def summarize_traces(
+    paths: Sequence[Path | str], *, protocol: str | None = None, skipped: Sequence[dict[str, str]] = ()
+) -> dict[str, Any]:
     """Read the traces and summarize them across seeds, as JSON-ready data (see the module's docstring).
 
     Per stage, ``reached`` counts the traces with any step in it; trials and steps add up a stage's
     entries in one trace (a stage gone back to is entered again); ``values`` of ``accuracy_last_20``
-    follow ``seeds``, None where a seed has no judged trial in that stage.
+    follow ``seeds``, None where a seed has no judged trial in that stage. Traces of more than one
+    protocol raise :class:`MixedProtocolsError` unless ``protocol`` names the one to summarize (the
+    others are then listed under ``excluded``); ``skipped`` (from :func:`expand_runs`) is passed on.
     """
-    traces: list[Trace] = []
+    seen: list[_Seen] = []
     unreadable: list[dict[str, str]] = []
     for path in paths:
         try:
-            traces.append(read_trace(path))
+            seen.append(_see(path))
         except SkinnerlabError as error:
             unreadable.append({"path": str(path), "error": str(error)})
-    summaries = [summary(trace) for trace in traces]
+    traces, excluded = _choose_protocol(seen, protocol)
+    summaries = [trace.figures for trace in traces]
     order = _stage_order(traces)
 
     stages: list[dict[str, Any]] = []
@@ -117,7 +229,7 @@ def summarize_traces(paths: Sequence[Path | str]) -> dict[str, Any]:
             reached += 1
             trials.append(sum(stage["trials"] for stage in entries))
             steps.append(sum(stage["steps"] for stage in entries))
-            last.append(accuracy([trial for trial in trace.trials if trial.stage == name][-LAST_TRIALS:]))
+            last.append(trace.last[name])
         stages.append(
             {
                 "name": name,
@@ -137,6 +249,8 @@ def summarize_traces(paths: Sequence[Path | str]) -> dict[str, Any]:
 
     protocols = list(dict.fromkeys(str(figures["protocol"]) for figures in summaries if figures["protocol"]))
     warnings = [{"path": str(trace.path), "warning": warning} for trace in traces for warning in trace.warnings]
+    if protocol is not None and not protocols:
+        protocols = [protocol]
     return {
         "protocol": ", ".join(protocols) if protocols else None,
         "seeds": [figures["seed"] for figures in summaries],
@@ -145,10 +259,12 @@ def summarize_traces(paths: Sequence[Path | str]) -> dict[str, Any]:
         "stages": stages,
         "predictors_created": {"total": _spread(totals), "by_consequent": by_consequent},
         "runs": [
-            {"path": str(trace.path), "seed": figures["seed"], "reason": trace.run.reason if trace.run else None}
+            {"path": str(trace.path), "seed": figures["seed"], "reason": trace.reason}
             for trace, figures in zip(traces, summaries, strict=True)
         ],
         "unreadable": unreadable,
+        "excluded": excluded,
+        "skipped": list(skipped),
         "warnings": warnings,
     }
 
@@ -218,4 +334,10 @@ def summary_table_across(data: dict[str, Any]) -> str:
     for item in data.get("unreadable", []):
         error = item["error"] if item["path"] in item["error"] else f"{item['path']}: {item['error']}"
         lines.append(f"unreadable: {error}")
+    excluded = Counter(item["protocol"] for item in data.get("excluded", []))
+    if excluded:
+        listed = ", ".join(f"{count} of {name}" for name, count in sorted(excluded.items()))
+        lines.append(f"left out (other protocols): {listed}")
+    for item in data.get("skipped", []):
+        lines.append(f"skipped: {item['path']}: {item['reason']}")
     return "\n".join(lines)

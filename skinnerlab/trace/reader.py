@@ -240,7 +240,7 @@ def check_trace_file(path: Path) -> int:
         if stat.S_ISDIR(info.st_mode):
             raise TraceError(f"{path} is a directory, not a trace file")
         if not stat.S_ISREG(info.st_mode):
-            raise TraceError(f"{path} is {_file_kind(info.st_mode)}, not a trace file")
+            raise TraceError(f"{path} is {file_kind(info.st_mode)}, not a trace file")
         with path.open("rb") as stream:
             start = stream.read(len(MAGIC))
             size = os.fstat(stream.fileno()).st_size
@@ -253,7 +253,7 @@ def check_trace_file(path: Path) -> int:
     return size
 
 
-def _file_kind(mode: int) -> str:
+def file_kind(mode: int) -> str:
     """What a file that is neither regular nor a directory is, in words."""
     if stat.S_ISFIFO(mode):
         return "a pipe (FIFO)"
@@ -263,7 +263,7 @@ def _file_kind(mode: int) -> str:
         return "a block device"
     if stat.S_ISSOCK(mode):
         return "a socket"
-    return "not a regular file"
+    return "a special file"
 
 
 def _read_bytes(path: Path) -> bytes:

@@ -1,7 +1,9 @@
 """Turn a trace into the paper's tables (Figures 4-6) and a per-stage summary, as plain text.
 
-Pure functions of a :class:`~skinnerlab.trace.reader.Trace`: no files, no terminal, no colour, so
-the command line prints them and the tests compare them with the paper line for line.
+Pure functions of a trace, read whole (:class:`~skinnerlab.trace.reader.Trace`) or opened through
+its index (:class:`~skinnerlab.trace.indexed.IndexedTrace`, whose steps stay on disk until a range
+or a trial of them is asked for): no terminal, no colour, so the command line prints them and the
+tests compare them with the paper line for line. The same trace gives the same text either way.
 """
 
 from __future__ import annotations
@@ -9,17 +11,20 @@ from __future__ import annotations
 import json
 from collections import Counter
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from skinnerlab.errors import TraceError
 from skinnerlab.records import PredictorRecord, StepRecord, TrialRecord
-from skinnerlab.trace.reader import Trace
+
+if TYPE_CHECKING:
+    from skinnerlab.trace.indexed import TraceLike as Trace
 
 __all__ = [
     "accuracy",
     "figure5",
     "figure6",
     "initial_devices",
+    "last_trials_of_stage",
     "predictors_alive",
     "predictors_table",
     "select_steps",
@@ -44,7 +49,7 @@ def select_steps(trace: Trace, *, trial: int | None = None, steps: tuple[int, in
         first, last = steps
         if first > last:
             raise TraceError(f"the range of steps {first}:{last} is empty (the first step comes after the last)")
-        chosen = [step for step in trace.steps if first <= step.t <= last]
+        chosen = _steps_between(trace, first, last)
         if not chosen:
             raise TraceError(
                 f"no steps in {first}:{last}: the trace has steps {trace.steps[0].t} to {trace.steps[-1].t}"
@@ -52,11 +57,38 @@ def select_steps(trace: Trace, *, trial: int | None = None, steps: tuple[int, in
         return chosen
     if trial is None:
         trial = trace.trials[-1].trial if trace.trials else trace.steps[-1].trial
-    chosen = [step for step in trace.steps if step.trial == trial]
+    chosen = _steps_of_trial(trace, trial)
     if not chosen:
-        numbers = [step.trial for step in trace.steps]
+        numbers = [step.trial for step in trace.steps] if isinstance(trace.steps, list) else _trial_span(trace)
         raise TraceError(f"no trial {trial} in this trace: its trials run from {min(numbers)} to {max(numbers)}")
     return chosen
+
+
+def _steps_between(trace: Trace, first: int, last: int) -> list[StepRecord]:
+    """The steps with ``first <= t <= last``: through the index when the trace has one."""
+    if isinstance(trace.steps, list):
+        return [step for step in trace.steps if first <= step.t <= last]
+    return trace.steps.between(first, last)
+
+
+def _steps_of_trial(trace: Trace, trial: int) -> list[StepRecord]:
+    """The steps of one trial: through the index when the trace has one, near where its trial records say."""
+    if isinstance(trace.steps, list):
+        return [step for step in trace.steps if step.trial == trial]
+    record = trace.trials.find(lambda record: record.trial, trial)
+    if record is not None:  # the search goes on before its start while the trial does (the interval before it)
+        return trace.steps.of_trial(trial, around=(record.start, record.t))
+    last = trace.steps[-1]
+    if last.trial == trial:  # the trial in progress when the trace ended
+        return trace.steps.of_trial(trial, around=(last.t, last.t))
+    if trace.steps[0].trial <= trial < last.trial:  # no record of it ended: look everywhere
+        return trace.steps.of_trial(trial)
+    return []
+
+
+def _trial_span(trace: Trace) -> list[int]:
+    """The first and last steps' trial numbers (trial numbers only grow along a run)."""
+    return [trace.steps[0].trial, trace.steps[-1].trial]
 
 
 def initial_devices(trace: Trace) -> dict[str, str]:
@@ -196,7 +228,7 @@ def summary(trace: Trace) -> dict[str, Any]:
         seed = None
     stages: list[dict[str, Any]] = []
     for stage in trace.stages:
-        trials = [trial for trial in trace.trials if trial.stage == stage.stage and stage.start <= trial.t <= stage.t]
+        trials = _last_trials(trace, stage.stage, stage.start, stage.t, LAST_TRIALS)
         stages.append(
             {
                 "name": stage.stage,
@@ -208,7 +240,7 @@ def summary(trace: Trace) -> dict[str, Any]:
                 "incorrect": stage.incorrect,
                 "omissions": stage.omissions,
                 "accuracy": _ratio(stage.correct, stage.incorrect),
-                "accuracy_last_20": accuracy(trials[-LAST_TRIALS:]),
+                "accuracy_last_20": accuracy(trials),
             }
         )
     stages.extend(_running_stages(trace))
@@ -231,7 +263,10 @@ def summary(trace: Trace) -> dict[str, Any]:
 def _running_stages(trace: Trace) -> list[dict[str, Any]]:
     """Entries for the steps after the last StageRecord: a stage that had not ended when the trace did."""
     last_end = trace.stages[-1].t if trace.stages else -1
-    tail = [step for step in trace.steps if step.t > last_end]
+    if isinstance(trace.steps, list):
+        tail = [step for step in trace.steps if step.t > last_end]
+    else:
+        tail = trace.steps.between(last_end + 1, _END) if trace.steps else []
     runs: list[list[StepRecord]] = []
     for step in tail:
         if runs and runs[-1][-1].stage == step.stage:
@@ -241,7 +276,7 @@ def _running_stages(trace: Trace) -> list[dict[str, Any]]:
     entries = []
     for steps in runs:
         name, first, last = steps[0].stage, steps[0].t, steps[-1].t
-        trials = [trial for trial in trace.trials if trial.stage == name and first <= trial.t <= last]
+        trials = _last_trials(trace, name, first, last, None)
         outcomes = Counter(trial.outcome for trial in trials)
         entries.append(
             {
@@ -258,6 +293,37 @@ def _running_stages(trace: Trace) -> list[dict[str, Any]]:
             }
         )
     return entries
+
+
+def _last_trials(trace: Trace, stage: str, first: int, last: int, count: int | None) -> list[TrialRecord]:
+    """The last ``count`` (or all) trials of ``stage`` that ended in steps ``first`` to ``last``.
+
+    Through the index, only the chunks of trials needed are read, from the end backwards.
+    """
+    if isinstance(trace.trials, list):
+        found = [trial for trial in trace.trials if trial.stage == stage and first <= trial.t <= last]
+        return found if count is None else found[-count:] if count else []
+    if count is None:
+        return [trial for trial in trace.trials.between(first, last) if trial.stage == stage]
+    return trace.trials.last_between(first, last, count, lambda trial: trial.stage == stage)
+
+
+def last_trials_of_stage(trace: Trace, stage: str, count: int = LAST_TRIALS) -> list[TrialRecord]:
+    """The last ``count`` trials of ``stage`` over the whole run (a stage gone back to has several entries)."""
+    if isinstance(trace.trials, list):
+        return [trial for trial in trace.trials if trial.stage == stage][-count:] if count else []
+    last_end = trace.stages[-1].t if trace.stages else -1
+    found = _last_trials(trace, stage, last_end + 1, _END, count)  # a stage still running at the end
+    for entry in reversed(trace.stages):
+        if len(found) >= count:
+            break
+        if entry.stage == stage:
+            found[:0] = _last_trials(trace, stage, entry.start, entry.t, count - len(found))
+    return found[-count:] if count else []
+
+
+_END = 2**62
+"""A step after every step of any trace."""
 
 
 def _fraction(value: float | None) -> str:

@@ -1,0 +1,139 @@
+"""Benchmark: the ``trace`` commands on a short and a very long run, and the command line's start-up.
+
+Writes two traces of the DMTS protocol run by the random subject (by default 4,000 and 1,000,000
+steps; the long one takes a minute or two to write and is cached under the temp directory, keyed
+by the trace-writing code, so another version of skinnerlab writes its own), then times each
+command as a whole process: ``trace view`` (the last trial), ``trace view --steps A:B`` (20 steps
+from the middle) and ``trace summary``. For each it prints the median wall time over ``--repeat``
+runs and the peak resident memory of the process (``ru_maxrss`` from ``os.wait4``), for both sizes,
+and the ratio. The goals (issue 10, item 13): the long run at most 1.5x the short one's time, and at
+most 250 MB. Start-up (item 14): ``skinnerlab --version`` and ``trace view`` of the short trace
+against ``python -c "import typer"``, goal at most 2x.
+
+    .venv/bin/python benchmarks/trace_read.py [--big 1000000] [--small 4000] [--repeat 5]
+
+To compare with another checkout, run it with that checkout first on ``PYTHONPATH`` (e.g.
+``PYTHONPATH=/work/main .venv/bin/python benchmarks/trace_read.py``): every command runs with the
+same interpreter and path as the benchmark itself.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+DMTS = Path(__file__).resolve().parents[1] / "protocols" / "dmts.yaml"
+TIME_GOAL = 1.5
+"""The long run's time may be at most this multiple of the short run's."""
+MEMORY_GOAL_MB = 250
+"""And its peak memory at most this many megabytes."""
+STARTUP_GOAL = 2.0
+"""Start-up may take at most this multiple of ``python -c "import typer"``."""
+
+
+def writer_key() -> str:
+    """A hash of the trace package's source: traces written by other code are cached apart."""
+    import skinnerlab.trace
+
+    digest = hashlib.sha256()
+    for path in sorted(Path(skinnerlab.trace.__file__).parent.glob("*.py")):
+        digest.update(path.name.encode() + path.read_bytes())
+    return digest.hexdigest()[:12]
+
+
+def make_trace(steps: int, cache: Path) -> Path:
+    """The trace of a random subject doing DMTS for ``steps`` steps, written once and cached."""
+    from skinnerlab.run import run_protocol
+
+    path = cache / f"dmts-random-{steps}.mcap"
+    if path.exists():
+        return path
+    partial = path.with_suffix(".writing")
+    started = time.perf_counter()
+    print(f"writing a trace of {steps:,} steps to {path} ...", file=sys.stderr, flush=True)
+    run_protocol(
+        DMTS,
+        seed=0,
+        subject="random",
+        overrides=[f"max_steps={steps}", "stages.delayed-match.trials=100000000"],
+        max_steps=steps,
+        out=partial,
+        force=True,
+    )
+    partial.rename(path)
+    print(f"  {time.perf_counter() - started:.0f} s, {path.stat().st_size / 1e6:.1f} MB", file=sys.stderr)
+    return path
+
+
+def measure(command: list[str], repeat: int) -> tuple[float, float]:
+    """The median wall time (s) over ``repeat`` runs of ``command``, and its largest peak RSS (MB)."""
+    times, peaks = [], []
+    environment = {**os.environ, "COLUMNS": "120"}
+    for _ in range(repeat):
+        started = time.perf_counter()
+        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=environment)
+        _, status, usage = os.wait4(process.pid, 0)
+        times.append(time.perf_counter() - started)
+        peaks.append(usage.ru_maxrss / 1024)  # kilobytes on Linux
+        error = process.stderr.read().decode() if process.stderr else ""
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise SystemExit(f"{' '.join(command)} failed:\n{error}")
+    return statistics.median(times), max(peaks)
+
+
+def main() -> None:
+    """Write (or reuse) the traces, time the commands, print the table and the ratios."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--big", type=int, default=1_000_000, help="steps of the long run")
+    parser.add_argument("--small", type=int, default=4_000, help="steps of the short run")
+    parser.add_argument("--repeat", type=int, default=5, help="runs of each command (the median is kept)")
+    parser.add_argument("--cache", type=Path, default=None, help="where the traces are kept")
+    parser.add_argument("--json", action="store_true", help="also print the figures as JSON")
+    options = parser.parse_args()
+
+    cache = options.cache or Path(tempfile.gettempdir()) / f"skinnerlab-trace-read-{writer_key()}"
+    cache.mkdir(parents=True, exist_ok=True)
+    small, big = make_trace(options.small, cache), make_trace(options.big, cache)
+    cli = [sys.executable, "-m", "skinnerlab"]
+    commands = {
+        "trace view": lambda path, n: [*cli, "trace", "view", str(path)],
+        "trace view --steps": lambda path, n: [*cli, "trace", "view", str(path), "--steps", f"{n // 2}:{n // 2 + 20}"],
+        "trace summary": lambda path, n: [*cli, "trace", "summary", str(path)],
+    }
+    figures: dict[str, dict[str, float]] = {}
+    print(f"{'command':<22}{'steps':>10}{'time s':>9}{'peak MB':>9}")
+    for name, build in commands.items():
+        row = {}
+        for label, path, steps in (("small", small, options.small), ("big", big, options.big)):
+            seconds, megabytes = measure(build(path, steps), options.repeat)
+            row[f"{label}_s"], row[f"{label}_mb"] = seconds, megabytes
+            print(f"{name:<22}{steps:>10,}{seconds:>9.3f}{megabytes:>9.0f}", flush=True)
+        row["ratio"] = row["big_s"] / row["small_s"]
+        ok = row["ratio"] <= TIME_GOAL and row["big_mb"] <= MEMORY_GOAL_MB
+        print(f"{'':<22}{'ratio':>10}{row['ratio']:>9.2f}{'':>9}  {'meets' if ok else 'MISSES'} the goal", flush=True)
+        figures[name] = row
+
+    typer_s, _ = measure([sys.executable, "-c", "import typer"], options.repeat)
+    version_s, _ = measure([*cli, "--version"], options.repeat)
+    view_s = figures["trace view"]["small_s"]
+    print(f"\nstart-up (median of {options.repeat}):")
+    print(f"  python -c 'import typer'   {typer_s:.3f} s")
+    for name, seconds in (("skinnerlab --version", version_s), ("trace view SMALL", view_s)):
+        ratio = seconds / typer_s
+        verdict = "meets" if ratio <= STARTUP_GOAL else "MISSES"
+        print(f"  {name:<26} {seconds:.3f} s  {ratio:.2f}x import typer  {verdict} the goal")
+    figures["startup"] = {"import_typer_s": typer_s, "version_s": version_s, "view_small_s": view_s}
+    if options.json:
+        print(json.dumps(figures, indent=2))
+
+
+if __name__ == "__main__":
+    main()
