@@ -73,20 +73,30 @@ def make_trace(steps: int, cache: Path) -> Path:
     return path
 
 
-def measure(command: list[str], repeat: int) -> tuple[float, float]:
-    """The median wall time (s) over ``repeat`` runs of ``command``, and its largest peak RSS (MB)."""
-    times, peaks = [], []
-    environment = {**os.environ, "COLUMNS": "120"}
+def run_once(command: list[str]) -> tuple[float, float]:
+    """The wall time (s) of one run of ``command`` and its peak RSS (MB); a failure ends the benchmark."""
+    started = time.perf_counter()
+    process = subprocess.Popen(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env={**os.environ, "COLUMNS": "120"}
+    )
+    error = process.stderr.read().decode() if process.stderr else ""
+    _, status, usage = os.wait4(process.pid, 0)
+    seconds = time.perf_counter() - started
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise SystemExit(f"{' '.join(command)} failed:\n{error}")
+    return seconds, usage.ru_maxrss / 1024  # kilobytes on Linux
+
+
+def measure(commands: list[list[str]], repeat: int) -> list[tuple[float, float]]:
+    """Per command, the median wall time over ``repeat`` runs and the largest peak RSS (MB).
+
+    The commands take turns, so that a load on the machine that comes and goes falls on all alike.
+    """
+    runs: list[list[tuple[float, float]]] = [[] for _ in commands]
     for _ in range(repeat):
-        started = time.perf_counter()
-        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=environment)
-        _, status, usage = os.wait4(process.pid, 0)
-        times.append(time.perf_counter() - started)
-        peaks.append(usage.ru_maxrss / 1024)  # kilobytes on Linux
-        error = process.stderr.read().decode() if process.stderr else ""
-        if os.waitstatus_to_exitcode(status) != 0:
-            raise SystemExit(f"{' '.join(command)} failed:\n{error}")
-    return statistics.median(times), max(peaks)
+        for command, found in zip(commands, runs, strict=True):
+            found.append(run_once(command))
+    return [(statistics.median(t for t, _ in found), max(m for _, m in found)) for found in runs]
 
 
 def main() -> None:
@@ -112,8 +122,9 @@ def main() -> None:
     print(f"{'command':<22}{'steps':>10}{'time s':>9}{'peak MB':>9}")
     for name, build in commands.items():
         row = {}
-        for label, path, steps in (("small", small, options.small), ("big", big, options.big)):
-            seconds, megabytes = measure(build(path, steps), options.repeat)
+        sizes = (("small", small, options.small), ("big", big, options.big))
+        measured = measure([build(path, steps) for _, path, steps in sizes], options.repeat)
+        for (label, _, steps), (seconds, megabytes) in zip(sizes, measured, strict=True):
             row[f"{label}_s"], row[f"{label}_mb"] = seconds, megabytes
             print(f"{name:<22}{steps:>10,}{seconds:>9.3f}{megabytes:>9.0f}", flush=True)
         row["ratio"] = row["big_s"] / row["small_s"]
@@ -121,9 +132,8 @@ def main() -> None:
         print(f"{'':<22}{'ratio':>10}{row['ratio']:>9.2f}{'':>9}  {'meets' if ok else 'MISSES'} the goal", flush=True)
         figures[name] = row
 
-    typer_s, _ = measure([sys.executable, "-c", "import typer"], options.repeat)
-    version_s, _ = measure([*cli, "--version"], options.repeat)
-    view_s = figures["trace view"]["small_s"]
+    startup = [[sys.executable, "-c", "import typer"], [*cli, "--version"], [*cli, "trace", "view", str(small)]]
+    (typer_s, _), (version_s, _), (view_s, _) = measure(startup, options.repeat)
     print(f"\nstart-up (median of {options.repeat}):")
     print(f"  python -c 'import typer'   {typer_s:.3f} s")
     for name, seconds in (("skinnerlab --version", version_s), ("trace view SMALL", view_s)):

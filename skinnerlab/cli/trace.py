@@ -62,10 +62,11 @@ def _compute(path: Path, compute: Callable[[TraceLike], T]) -> T:
     (a truncated file, say) go to stderr."""
     from skinnerlab.trace import with_trace
 
-    result, trace = with_trace(path, compute)
-    for warning in trace.warnings:
-        print(f"warning: {path}: {warning}", file=sys.stderr)
-    return result
+    def report(warnings: list[str]) -> None:
+        for warning in warnings:
+            print(f"warning: {path}: {warning}", file=sys.stderr)
+
+    return with_trace(path, compute, report=report)[0]
 
 
 @trace_app.command("view")

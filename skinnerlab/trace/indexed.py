@@ -198,6 +198,8 @@ class Records(Sequence[R]):
         self._count = count
         self._decode = _BY_TOPIC[kind.topic]
         self._cache: dict[int, list[R]] = {}
+        self.decoded = 0
+        """How many chunks this sequence has decoded so far."""
 
     def __len__(self) -> int:
         return self._count
@@ -216,6 +218,7 @@ class Records(Sequence[R]):
             if len(self._cache) >= self._CACHED:
                 self._cache.pop(next(iter(self._cache)))
             self._cache[number] = records
+            self.decoded += 1
         return records
 
     @overload
@@ -369,14 +372,24 @@ def open_trace(path: Path | str) -> TraceLike:
     return trace
 
 
-def with_trace(path: Path | str, compute: Callable[[TraceLike], T]) -> tuple[T, TraceLike]:
+def with_trace(
+    path: Path | str, compute: Callable[[TraceLike], T], *, report: Callable[[list[str]], None] | None = None
+) -> tuple[T, TraceLike]:
     """``compute`` on the trace opened through its index, or on the whole file read (with warnings) if
-    a damaged chunk turns up on the way; the result and the trace it came from."""
+    a damaged chunk turns up on the way; the result and the trace it came from.
+
+    ``report`` gets the warnings of the trace before ``compute`` runs on it, so that they are seen
+    even when ``compute`` then fails (no such trial in what could be recovered, say).
+    """
     trace = open_trace(path)
     try:
+        if report is not None and trace.warnings:
+            report(trace.warnings)
         return compute(trace), trace
     except DamagedTraceError:
         trace = read_trace(path)
+        if report is not None and trace.warnings:
+            report(trace.warnings)
         return compute(trace), trace
     finally:
         if isinstance(trace, IndexedTrace):

@@ -75,7 +75,9 @@ def _steps_of_trial(trace: Trace, trial: int) -> list[StepRecord]:
     """The steps of one trial: through the index when the trace has one, near where its trial records say."""
     if isinstance(trace.steps, list):
         return [step for step in trace.steps if step.trial == trial]
-    record = trace.trials.find(lambda record: record.trial, trial)
+    record = trace.trials[-1] if trace.trials and trace.trials[-1].trial == trial else None
+    if record is None:
+        record = trace.trials.find(lambda record: record.trial, trial)
     if record is not None:  # the search goes on before its start while the trial does (the interval before it)
         return trace.steps.of_trial(trial, around=(record.start, record.t))
     last = trace.steps[-1]
