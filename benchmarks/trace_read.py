@@ -74,10 +74,18 @@ def make_trace(steps: int, cache: Path) -> Path:
 
 
 def run_once(command: list[str]) -> tuple[float, float]:
-    """The wall time (s) of one run of ``command`` and its peak RSS (MB); a failure ends the benchmark."""
+    """The wall time (s) of one run of ``command`` and its peak RSS (MB); a failure ends the benchmark.
+
+    It runs in the temp directory, so that ``python -m skinnerlab`` imports the skinnerlab on the
+    path (``PYTHONPATH``, the installed one), not a checkout that happens to be the working directory.
+    """
     started = time.perf_counter()
     process = subprocess.Popen(
-        command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env={**os.environ, "COLUMNS": "120"}
+        command,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "COLUMNS": "120"},
+        cwd=tempfile.gettempdir(),
     )
     error = process.stderr.read().decode() if process.stderr else ""
     _, status, usage = os.wait4(process.pid, 0)

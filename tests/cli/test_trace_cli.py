@@ -237,3 +237,35 @@ def test_help(runner: CliRunner) -> None:
     result = runner.invoke(app, ["trace", "--help"])
     assert result.exit_code == 0
     assert all(command in result.stdout for command in ("view", "predictors", "summary"))
+
+
+@pytest.mark.parametrize("command", ["view", "summary", "predictors"])
+def test_dev_zero_is_a_worded_error(runner: CliRunner, command: str) -> None:
+    if not Path("/dev/zero").exists():
+        pytest.skip("no /dev/zero here")
+    result = runner.invoke(app, ["trace", command, "/dev/zero"])
+    assert result.exit_code == 1
+    assert result.stderr == "error: /dev/zero is a character device, not a trace file\n"
+
+
+def test_a_fifo_is_a_worded_error(runner: CliRunner, tmp_path: Path) -> None:
+    if not hasattr(os, "mkfifo"):
+        pytest.skip("no FIFOs here")
+    fifo = tmp_path / "run.mcap"
+    os.mkfifo(fifo)  # opening it to read would wait for a writer forever
+    result = runner.invoke(app, ["trace", "view", str(fifo)])
+    assert result.exit_code == 1
+    assert result.stderr == f"error: {fifo} is a pipe (FIFO), not a trace file\n"
+
+
+def test_the_trace_commands_import_the_trace_modules_only_when_run() -> None:
+    """``skinnerlab --help`` must not pay for mcap and pydantic: cli/trace.py imports them inside its commands."""
+    import ast
+
+    import skinnerlab.cli.trace as module
+
+    tree = ast.parse(Path(module.__file__).read_text())
+    top = [node for node in tree.body if isinstance(node, ast.Import | ast.ImportFrom)]
+    names = [alias.name for node in top if isinstance(node, ast.Import) for alias in node.names]
+    names += [node.module or "" for node in top if isinstance(node, ast.ImportFrom)]
+    assert not [name for name in names if name.startswith(("skinnerlab.trace", "mcap", "pydantic"))], names

@@ -85,3 +85,81 @@ def test_a_file_still_gets_its_own_summary(runner: CliRunner, runs: Path) -> Non
     assert result.exit_code == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["seed"] == 0 and data["complete"] is True and "reason" in data["stages"][0]
+
+
+BARPRESS = DMTS.parent / "barpress.yaml"
+
+
+@pytest.fixture(scope="module")
+def mixed(tmp_path_factory: pytest.TempPathFactory, runs: Path) -> Path:
+    """Two DMTS traces and one of barpress in one directory."""
+    folder = tmp_path_factory.mktemp("mixed")
+    for name in ("a.mcap", "b.mcap"):
+        (folder / name).write_bytes((runs / name).read_bytes())
+    run_protocol(BARPRESS, seed=1, subject="random", out=folder / "c.mcap", max_steps=300)
+    return folder
+
+
+def test_a_mixture_of_protocols_is_refused(runner: CliRunner, mixed: Path) -> None:
+    result = runner.invoke(app, ["trace", "summary", str(mixed)])
+    assert result.exit_code == 1
+    assert result.stdout == ""
+    assert result.stderr == (
+        "error: the traces are of 2 protocols, barpress (1 trace), dmts (2 traces);"
+        " summarize one at a time with --protocol NAME\n"
+    )
+
+
+def test_protocol_picks_one_and_says_what_was_left_out(runner: CliRunner, mixed: Path, runs: Path) -> None:
+    result = runner.invoke(app, ["trace", "summary", str(mixed), "--protocol", "dmts"])
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == "note: left out the traces of other protocols: c.mcap (barpress)\n"
+    lines = result.stdout.splitlines()
+    assert lines[0] == "protocol dmts   traces 2   seeds 2, 0   completed every stage 1/2"
+    assert lines[-1] == "left out (other protocols): 1 of barpress"
+    alone = summarize_traces([mixed / "a.mcap", mixed / "b.mcap"])
+    data = json.loads(runner.invoke(app, ["trace", "summary", str(mixed), "--protocol", "dmts", "--json"]).stdout)
+    assert data == {**alone, "excluded": [{"path": str(mixed / "c.mcap"), "protocol": "barpress"}]}
+    result = runner.invoke(app, ["trace", "summary", str(mixed), "--protocol", "barpress"])
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.startswith("protocol barpress   traces 1   seeds 1   ")
+
+
+def test_a_misspelt_protocol_gets_did_you_mean(runner: CliRunner, mixed: Path) -> None:
+    result = runner.invoke(app, ["trace", "summary", str(mixed), "--protocol", "dmst"])
+    assert result.exit_code == 1
+    assert result.stderr == (
+        "error: no trace of protocol 'dmst' (the traces are of: barpress, dmts); did you mean 'dmts'?\n"
+    )
+
+
+def test_a_single_run_names_its_protocol(runner: CliRunner, runs: Path) -> None:
+    result = runner.invoke(app, ["trace", "summary", str(runs / "b.mcap")])
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.startswith("protocol dmts   seed 0   subject skinnerbot   ")
+    result = runner.invoke(app, ["trace", "summary", str(runs / "b.mcap"), "--protocol", "barpress"])
+    assert result.exit_code == 1
+    assert result.stderr == f"error: {runs / 'b.mcap'} is a trace of protocol 'dmts', not 'barpress'\n"
+
+
+def test_a_directory_named_like_a_trace_is_skipped_with_why(runner: CliRunner, runs: Path, tmp_path: Path) -> None:
+    (tmp_path / "seed1.mcap").write_bytes((runs / "b.mcap").read_bytes())
+    (tmp_path / "seed3.mcap").mkdir()
+    (tmp_path / "seed3.mcap" / "inside.mcap").write_bytes(b"")
+    result = runner.invoke(app, ["trace", "summary", str(tmp_path)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == f"warning: skipped {tmp_path / 'seed3.mcap'}: a directory, not a trace file\n"
+    assert result.stdout.splitlines()[0].startswith("protocol dmts   traces 1   seeds 0   ")
+    assert result.stdout.splitlines()[-1] == f"skipped: {tmp_path / 'seed3.mcap'}: a directory, not a trace file"
+    data = json.loads(runner.invoke(app, ["trace", "summary", str(tmp_path), "--json"]).stdout)
+    assert data["skipped"] == [{"path": str(tmp_path / "seed3.mcap"), "reason": "a directory, not a trace file"}]
+    assert sorted(tmp_path.iterdir()) == [tmp_path / "seed1.mcap", tmp_path / "seed3.mcap"]  # nothing left beside
+
+
+def test_a_directory_of_only_non_files(runner: CliRunner, tmp_path: Path) -> None:
+    (tmp_path / "seed3.mcap").mkdir()
+    result = runner.invoke(app, ["trace", "summary", str(tmp_path)])
+    assert result.exit_code == 1
+    assert result.stderr == (
+        f"error: {tmp_path} holds no *.mcap traces (skipped {tmp_path / 'seed3.mcap'}: a directory, not a trace file)\n"
+    )

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import pytest
 
+from skinnerlab.errors import TraceError
 from skinnerlab.records import Record, RunRecord, StageRecord, StepRecord, TrialRecord
 from skinnerlab.run import run_protocol
 from skinnerlab.trace import TraceWriter, read_trace, summarize_traces, summary, summary_table_across
-from skinnerlab.trace.across import expand_runs, protocol_stages
+from skinnerlab.trace.across import MixedProtocolsError, expand_runs, protocol_stages
 
 DMTS = Path(__file__).resolve().parents[2] / "protocols" / "dmts.yaml"
 SHORT = [
@@ -183,3 +184,34 @@ def test_expand_runs_sorts_a_directorys_traces(tmp_path: Path) -> None:
         tmp_path / "b.mcap",
         tmp_path / "x.mcap",
     ]
+
+
+def test_expand_runs_lists_entries_that_are_no_files(tmp_path: Path) -> None:
+    (tmp_path / "a.mcap").write_text("")
+    (tmp_path / "seed3.mcap").mkdir()
+    (tmp_path / "gone.mcap").symlink_to(tmp_path / "nowhere")
+    skipped: list[dict[str, str]] = []
+    assert expand_runs([tmp_path], skipped=skipped) == [tmp_path / "a.mcap"]
+    assert skipped == [
+        {"path": str(tmp_path / "gone.mcap"), "reason": "a broken symbolic link"},
+        {"path": str(tmp_path / "seed3.mcap"), "reason": "a directory, not a trace file"},
+    ]
+    assert expand_runs([tmp_path]) == [tmp_path / "a.mcap"]  # as before for those who do not ask
+
+
+def test_traces_of_several_protocols_are_not_mixed(tmp_path: Path) -> None:
+    a = write_trace(tmp_path / "a.mcap", 1, ["correct"])
+    b = write_trace(tmp_path / "b.mcap", 2, ["correct", "incorrect"])
+    other = tmp_path / "other.mcap"
+    with TraceWriter(other, metadata={"run": {"protocol": "vi", "seed": "9"}}) as writer:
+        writer.write(RunRecord(t=0, reason="completed", steps=1, stages_completed=0))
+    with pytest.raises(MixedProtocolsError, match=r"^the traces are of 2 protocols, fr \(2 traces\), vi \(1 trace\);"):
+        summarize_traces([a, other, b])
+    data = summarize_traces([a, other, b], protocol="fr")
+    assert data["protocol"] == "fr" and data["seeds"] == [1, 2]
+    assert data["excluded"] == [{"path": str(other), "protocol": "vi"}]
+    assert {key: value for key, value in data.items() if key != "excluded"} == {
+        key: value for key, value in summarize_traces([a, b]).items() if key != "excluded"
+    }
+    with pytest.raises(TraceError, match=r"no trace of protocol 'FR' \(the traces are of: fr, vi\); did you mean 'fr'"):
+        summarize_traces([a, other, b], protocol="FR")
