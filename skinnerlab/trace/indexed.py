@@ -262,6 +262,13 @@ class Records(Sequence[R]):
             record for n in self._overlapping(first, last) for record in self._chunk(n) if first <= record.t <= last
         ]
 
+    def iter_between(self, first: int, last: int) -> Iterator[R]:
+        """The records with ``first <= t <= last``, one chunk at a time (for long stretches)."""
+        for number in self._overlapping(first, last):
+            for record in self._chunk(number):
+                if first <= record.t <= last:
+                    yield record
+
     def last_between(self, first: int, last: int, count: int, keep: Callable[[R], bool]) -> list[R]:
         """The last ``count`` records with ``first <= t <= last`` for which ``keep`` holds, in order,
         reading chunks backwards from ``last`` only until there are enough."""

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import json
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from skinnerlab.errors import TraceError
@@ -263,30 +264,35 @@ def summary(trace: Trace) -> dict[str, Any]:
 
 
 def _running_stages(trace: Trace) -> list[dict[str, Any]]:
-    """Entries for the steps after the last StageRecord: a stage that had not ended when the trace did."""
+    """Entries for the steps after the last StageRecord: a stage that had not ended when the trace did.
+
+    The steps are counted as they stream by (one chunk at a time through the index), not kept.
+    """
     last_end = trace.stages[-1].t if trace.stages else -1
     if isinstance(trace.steps, list):
-        tail = [step for step in trace.steps if step.t > last_end]
+        tail: Iterable[StepRecord] = (step for step in trace.steps if step.t > last_end)
     else:
-        tail = trace.steps.between(last_end + 1, _END) if trace.steps else []
-    runs: list[list[StepRecord]] = []
+        tail = trace.steps.iter_between(last_end + 1, _END)
+    runs: list[_Run] = []
     for step in tail:
-        if runs and runs[-1][-1].stage == step.stage:
-            runs[-1].append(step)
+        if runs and runs[-1].name == step.stage:
+            run = runs[-1]
+            run.last = step.t
+            run.steps += 1
+            run.reinforcers += len(step.received)
         else:
-            runs.append([step])
+            runs.append(_Run(step.stage, step.t, step.t, 1, len(step.received)))
     entries = []
-    for steps in runs:
-        name, first, last = steps[0].stage, steps[0].t, steps[-1].t
-        trials = _last_trials(trace, name, first, last, None)
+    for run in runs:
+        trials = _last_trials(trace, run.name, run.first, run.last, None)
         outcomes = Counter(trial.outcome for trial in trials)
         entries.append(
             {
-                "name": name,
+                "name": run.name,
                 "reason": "running",
                 "trials": len(trials),
-                "steps": len(steps),
-                "reinforcers": sum(len(step.received) for step in steps),
+                "steps": run.steps,
+                "reinforcers": run.reinforcers,
                 "correct": outcomes["correct"],
                 "incorrect": outcomes["incorrect"],
                 "omissions": outcomes["omission"],
@@ -295,6 +301,17 @@ def _running_stages(trace: Trace) -> list[dict[str, Any]]:
             }
         )
     return entries
+
+
+@dataclass
+class _Run:
+    """Consecutive steps of one stage after the last StageRecord, counted."""
+
+    name: str
+    first: int
+    last: int
+    steps: int
+    reinforcers: int
 
 
 def _last_trials(trace: Trace, stage: str, first: int, last: int, count: int | None) -> list[TrialRecord]:

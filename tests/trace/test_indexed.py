@@ -352,3 +352,14 @@ def test_a_huge_chunk_claim_is_taken_for_damage(random_run: Path, tmp_path: Path
     path.write_bytes(bytes(data))
     _, used = with_trace(path, lambda trace: list(trace.steps))
     assert isinstance(used, Trace) and used.warnings
+
+
+def test_a_stage_still_running_is_counted_from_the_steps(random_run: Path, tmp_path: Path) -> None:
+    """No StageRecord for the last stage (a run that did not say it ended it): counted from the steps streamed."""
+    records = list(iter_records(random_run))
+    last_stage = max(index for index, record in enumerate(records) if isinstance(record, StageRecord))
+    path = rewrite(random_run, records[:last_stage] + records[last_stage + 1 :], tmp_path / "running.mcap")
+    whole, indexed = both(path)
+    figures = summary(indexed)
+    assert figures == summary(whole)
+    assert figures["stages"][-1]["reason"] == "running" and figures["stages"][-1]["steps"] > 1000
