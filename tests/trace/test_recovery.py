@@ -208,3 +208,27 @@ def test_only_the_magic(tmp_path: Path) -> None:
     path.write_bytes(b"\x89MCAP0\r\n")
     with pytest.raises(TraceError, match="damaged MCAP file"):
         read_trace(path)
+
+
+def test_a_kill_loses_steps_and_events_alike(tmp_path: Path) -> None:
+    """Steps and events sit in separate chunks, and the event chunk is finished with every step chunk:
+    wherever a run is killed, the trials recovered are those that ended before the last step recovered."""
+    path = tmp_path / "run.mcap"
+    written = records()[:-1]
+    writer = TraceWriter(path, metadata=METADATA, attachments=ATTACHMENTS, chunk_size=2000)
+    killed = tmp_path / "killed.mcap"
+    checked = 0
+    for number, record in enumerate(written):
+        writer.write(record)
+        if number % 97:
+            continue
+        killed.write_bytes(path.read_bytes())  # what a SIGKILL now would leave
+        trace = read_trace(killed)
+        check_recovered(trace, written)
+        if trace.steps:
+            last = trace.steps[-1].t
+            ended = [r for r in written if isinstance(r, TrialRecord) and r.t < last]
+            assert trace.trials[: len(ended)] == ended and all(trial.t <= last for trial in trace.trials)
+            checked += 1
+    writer.close()
+    assert checked > 10
