@@ -41,11 +41,14 @@ def _load_runs(runs: list[Path]) -> list[Trace]:
         if not run.is_dir():
             traces.append(_load(run))
             continue
-        for path in expand_runs([run]):
+        skipped: list[dict[str, str]] = []
+        for path in expand_runs([run], skipped=skipped):
             try:
                 traces.append(_load(path))
             except TraceError as error:
                 print(f"warning: skipped {error}", file=sys.stderr)
+        for item in skipped:  # a directory named like a trace, say
+            print(f"warning: skipped {item['path']}: {item['reason']}", file=sys.stderr)
     if not traces:
         raise TraceError(f"no trace in {', '.join(map(str, runs))} could be read")
     return traces
