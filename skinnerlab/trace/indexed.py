@@ -8,8 +8,9 @@ grow with the length of the run. A file without a usable summary (truncated, dam
 whole by :func:`~skinnerlab.trace.reader.read_trace` instead, with its warnings; damage found later,
 in a chunk of steps, raises :class:`DamagedTraceError`, and :func:`with_trace` then does the same.
 
-The lazy reader checks the summary's CRC and each chunk's as it reads it, but not the CRC of the
-whole data section (that would read every byte): :func:`~skinnerlab.trace.reader.read_trace` does.
+The lazy reader checks the summary's CRC and each chunk's as it reads it; the CRC of the whole
+data section only for files up to :data:`CHECKED_BYTES` (it means reading every byte), as
+:func:`~skinnerlab.trace.reader.read_trace` always does.
 """
 
 from __future__ import annotations
@@ -48,6 +49,7 @@ from skinnerlab.trace.layout import MAGIC
 from skinnerlab.trace.reader import (
     _BY_TOPIC,
     _DAMAGE,
+    _DATA_END_SIZE,
     _FOOTER_SIZE,
     Trace,
     _gc_paused,
@@ -62,11 +64,27 @@ try:  # the compression library mcap itself uses
 except ImportError:  # pragma: no cover - mcap depends on zstandard
     zstandard = None  # type: ignore[assignment]
 
-__all__ = ["MAX_CHUNK_BYTES", "DamagedTraceError", "IndexedTrace", "Steps", "TraceLike", "open_trace", "with_trace"]
+__all__ = [
+    "CHECKED_BYTES",
+    "MAX_CHUNK_BYTES",
+    "DamagedTraceError",
+    "IndexedTrace",
+    "Steps",
+    "TraceLike",
+    "open_trace",
+    "with_trace",
+]
 
 MAX_CHUNK_BYTES = 64 * 1024 * 1024
 """The largest chunk (uncompressed) the lazy reader decompresses; skinnerlab writes 256 KiB chunks.
 A larger one is taken for damage, and the file is read by the tolerant reader instead."""
+
+CHECKED_BYTES = 16 * 1024 * 1024
+"""A trace up to this size has its whole data section checked against its CRC when opened (a few
+milliseconds), so that damage even to its metadata is noticed; a larger one is checked chunk by chunk
+as it is read (the chunks', the summary's and the attachments' own CRCs), so that opening it does
+not take time in proportion to its size. Damage outside them (the header, the metadata records) is
+then not noticed: ``read_trace`` checks every byte."""
 
 _MAX_HEADER_BYTES = 1024 * 1024
 """The largest header record believed: a header holds two short strings."""
@@ -419,6 +437,20 @@ def _open_indexed(path: Path, size: int) -> IndexedTrace:
         raise
 
 
+def _check_data_crc(file: _File, summary_start: int) -> None:
+    """Check the data section against the CRC in its DataEnd record (zero: none was written)."""
+    data_end = summary_start - _DATA_END_SIZE
+    record = file.read(data_end, _DATA_END_SIZE)
+    if data_end < len(MAGIC) or record[0] != Opcode.DATA_END:
+        raise DamagedTraceError("no data end record")
+    (expected,) = struct.unpack_from("<I", record, 9)
+    crc = 0
+    for start in range(0, data_end, 1024 * 1024):
+        crc = zlib.crc32(file.read(start, min(1024 * 1024, data_end - start)), crc)
+    if expected and crc != expected:
+        raise DamagedTraceError("data section CRC mismatch")
+
+
 def _read_index(file: _File) -> IndexedTrace:
     """The work of :func:`_open_indexed`."""
     path, size = file.path, file.size
@@ -434,6 +466,8 @@ def _read_index(file: _File) -> IndexedTrace:
     summary = file.read(summary_start, footer_start - summary_start)
     if summary_crc and zlib.crc32(tail[: -4 - len(MAGIC)], zlib.crc32(summary)) != summary_crc:
         raise DamagedTraceError("summary CRC mismatch")
+    if size <= CHECKED_BYTES:
+        _check_data_crc(file, summary_start)
     channels: dict[int, Channel] = {}
     chunk_indexes: list[ChunkIndex] = []
     attachment_indexes: list[AttachmentIndex] = []

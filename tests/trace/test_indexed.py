@@ -25,6 +25,7 @@ from skinnerlab.trace import (
     TraceWriter,
     figure5,
     figure6,
+    indexed,
     iter_records,
     open_trace,
     predictors_table,
@@ -253,6 +254,27 @@ def test_a_truncated_trace_falls_back_to_the_tolerant_reader(random_run: Path, t
     assert trace.steps == read_trace(random_run).steps[: len(trace.steps)]
 
 
+@pytest.fixture
+def unchecked(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Open every trace as a large one: no check of the whole data section's CRC, only of each chunk read."""
+    monkeypatch.setattr(indexed, "CHECKED_BYTES", 0)
+
+
+def test_a_small_damaged_trace_is_noticed_when_opened(random_run: Path, tmp_path: Path) -> None:
+    """Up to CHECKED_BYTES the whole file is checked: damage to the metadata, which has no CRC of its own."""
+    data = bytearray(random_run.read_bytes())
+    data[data.index(b"devices_initial") + 2] ^= 0x01  # a key of the run metadata
+    damaged = tmp_path / "damaged.mcap"
+    damaged.write_bytes(bytes(data))
+    trace = open_trace(damaged)
+    assert isinstance(trace, Trace)  # read whole by the tolerant reader, which says so
+    assert trace.warnings == [
+        "trace failed its checksum (damaged on disk?): the records read passed their own checks,"
+        " but metadata and attachments may be wrong"
+    ]
+
+
+@pytest.mark.usefixtures("unchecked")
 def test_a_damaged_chunk_of_steps_falls_back_when_it_is_read(random_run: Path, tmp_path: Path) -> None:
     with random_run.open("rb") as stream:
         summary_ = make_reader(stream).get_summary()
@@ -337,6 +359,7 @@ def test_a_huge_file_of_something_else_is_not_read_whole(read: Callable[[Path], 
     assert isinstance(error, TraceError) and str(error) == f"{huge} is not an MCAP trace file"
 
 
+@pytest.mark.usefixtures("unchecked")
 def test_a_huge_chunk_claim_is_taken_for_damage(random_run: Path, tmp_path: Path) -> None:
     """A chunk whose index claims an absurd size is not decompressed: the tolerant reader takes over."""
     records = [record for record in iter_records(random_run) if isinstance(record, StepRecord | TrialRecord)]
@@ -363,3 +386,62 @@ def test_a_stage_still_running_is_counted_from_the_steps(random_run: Path, tmp_p
     figures = summary(indexed)
     assert figures == summary(whole)
     assert figures["stages"][-1]["reason"] == "running" and figures["stages"][-1]["steps"] > 1000
+
+
+def everything(trace: IndexedTrace | Trace) -> tuple[object, ...]:
+    """What the trace commands compute: the summary, the last trial, a range of steps, the predictors."""
+    return summary(trace), figure5(trace), figure6(trace, steps=(40, 60)), predictors_table(trace)
+
+
+@pytest.mark.parametrize("checked", [True, False], ids=["small", "large"])
+def test_flipped_bytes_through_the_index_never_raise_anything_but_trace_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, checked: bool
+) -> None:
+    """Damage anywhere: the commands' reading path gives the tables or a TraceError, never a traceback;
+    in a trace small enough to be checked whole, the index is trusted only when nothing is damaged."""
+    import random
+
+    if not checked:
+        monkeypatch.setattr(indexed, "CHECKED_BYTES", 0)
+
+    records: list[Record] = []
+    for t in range(150):
+        records.append(
+            StepRecord(
+                t=t,
+                stage="s",
+                trial=1 + t // 10,
+                phase=None,
+                percepts=["SEE(x)"],
+                available=[],
+                action=None,
+                devices={},
+            )
+        )
+        if t % 10 == 9:
+            records.append(
+                TrialRecord(t=t, stage="s", trial=1 + t // 10, index=1 + t // 10, start=t - 9, outcome="correct")
+            )
+    records.append(RunRecord(t=149, reason="completed", steps=150, stages_completed=0))
+    path = tmp_path / "run.mcap"
+    with TraceWriter(path, metadata={"run": {"protocol": "p", "seed": "1"}}, chunk_size=1024) as writer:
+        writer.write_all(records)
+    data = path.read_bytes()
+    expected = everything(read_trace(path))
+    rng = random.Random(10)
+    damaged = tmp_path / "damaged.mcap"
+    outcomes = {"same": 0, "other": 0, "error": 0}
+    for offset in [*range(0, 120), *(rng.randrange(len(data)) for _ in range(300)), *range(len(data) - 200, len(data))]:
+        copy = bytearray(data)
+        copy[offset] ^= 1 << rng.randrange(8)
+        damaged.write_bytes(bytes(copy))
+        try:
+            result, used = with_trace(damaged, everything)
+        except TraceError as error:
+            assert str(error)
+            outcomes["error"] += 1
+            continue
+        if checked and isinstance(used, IndexedTrace):
+            assert result == expected  # damage is never read silently
+        outcomes["same" if result == expected else "other"] += 1
+    assert outcomes["same"] > outcomes["error"]
