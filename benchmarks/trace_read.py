@@ -107,6 +107,41 @@ def measure(commands: list[list[str]], repeat: int) -> list[tuple[float, float]]
     return [(statistics.median(t for t, _ in found), max(m for _, m in found)) for found in runs]
 
 
+IN_PROCESS = """
+import json, sys, time
+from skinnerlab.trace import figure5, figure6, summary
+try:
+    from skinnerlab.trace import open_trace
+except ImportError:  # a version that reads only whole traces
+    from skinnerlab.trace import read_trace as open_trace
+path, middle = sys.argv[1], int(sys.argv[2])
+started = time.perf_counter()
+trace = open_trace(path)
+opened = time.perf_counter()
+summary(trace)
+summarized = time.perf_counter()
+figure5(trace) + figure6(trace)
+viewed = time.perf_counter()
+figure5(trace, steps=(middle, middle + 20))
+ranged = time.perf_counter()
+print(json.dumps({"open": opened - started, "summary": summarized - opened, "view": viewed - summarized,
+                  "range": ranged - viewed}))
+"""
+"""Times the library calls of the commands inside one process: less noisy than whole commands."""
+
+
+def in_process(path: Path, steps: int) -> dict[str, float]:
+    """Seconds to open the trace, summarize it, take its last trial and a range of steps, in one process."""
+    result = subprocess.run(
+        [sys.executable, "-c", IN_PROCESS, str(path), str(steps // 2)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=tempfile.gettempdir(),
+    )
+    return json.loads(result.stdout)
+
+
 def main() -> None:
     """Write (or reuse) the traces, time the commands, print the table and the ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -139,6 +174,15 @@ def main() -> None:
         ok = row["ratio"] <= TIME_GOAL and row["big_mb"] <= MEMORY_GOAL_MB
         print(f"{'':<22}{'ratio':>10}{row['ratio']:>9.2f}{'':>9}  {'meets' if ok else 'MISSES'} the goal", flush=True)
         figures[name] = row
+
+    print(f"\nin one process, s{'open':>13}{'summary':>9}{'last trial':>12}{'steps A:B':>11}")
+    for steps, path in ((options.small, small), (options.big, big)):
+        times = in_process(path, steps)
+        figures[f"in_process_{steps}"] = times
+        cells = [
+            f"{times[key]:>{width}.4f}" for key, width in (("open", 9), ("summary", 9), ("view", 12), ("range", 11))
+        ]
+        print(f"{steps:>10,} steps" + "".join(cells))
 
     startup = [[sys.executable, "-c", "import typer"], [*cli, "--version"], [*cli, "trace", "view", str(small)]]
     (typer_s, _), (version_s, _), (view_s, _) = measure(startup, options.repeat)
