@@ -421,10 +421,8 @@ def with_trace(
             trace.close()
 
 
-_EAGER: dict[str, type[Record]] = {
-    cls.topic: cls for cls in (StageRecord, PredictorRecord, ReinforcerRecord, RunRecord)
-}
-"""The record types read whole when a trace is opened, by topic (steps and trials are read when asked for)."""
+_EAGER = frozenset(cls.topic for cls in (StageRecord, PredictorRecord, ReinforcerRecord, RunRecord))
+"""The topics read whole when a trace is opened (steps and trials are read when asked for)."""
 
 
 def _open_indexed(path: Path, size: int) -> IndexedTrace:

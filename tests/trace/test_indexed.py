@@ -82,6 +82,22 @@ def learner_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return rewrite(result.trace, result.records, folder / "small-chunks.mcap")
 
 
+@pytest.fixture(scope="module", params=["barpress", "superstition", "toysort", "extinction"])
+def other_run(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Other protocols run by the random subject: stages gone back to (barpress), no trials (superstition)..."""
+    folder = tmp_path_factory.mktemp(request.param)
+    result = run_protocol(
+        DMTS.parent / f"{request.param}.yaml",
+        seed=2,
+        subject="random",
+        max_steps=2500,
+        out=folder / "run.mcap",
+        keep_records=True,
+    )
+    assert result.records is not None and result.trace is not None
+    return rewrite(result.trace, result.records, folder / "small-chunks.mcap")
+
+
 def both(path: Path) -> tuple[Trace, IndexedTrace]:
     """The trace read whole and opened through its index."""
     whole, indexed = read_trace(path), open_trace(path)
@@ -91,7 +107,15 @@ def both(path: Path) -> tuple[Trace, IndexedTrace]:
 
 @pytest.mark.parametrize("name", ["random_run", "learner_run"])
 def test_the_same_tables_as_the_whole_file_reader(name: str, request: pytest.FixtureRequest) -> None:
-    path: Path = request.getfixturevalue(name)
+    check_same_tables(request.getfixturevalue(name))
+
+
+def test_other_protocols_give_the_same_tables(other_run: Path) -> None:
+    check_same_tables(other_run)
+
+
+def check_same_tables(path: Path) -> None:
+    """Every table and record from the index is what the whole-file reader gives."""
     whole, indexed = both(path)
     assert indexed.metadata == whole.metadata and indexed.attachments == whole.attachments
     assert indexed.library == whole.library and indexed.complete == whole.complete
@@ -103,7 +127,8 @@ def test_the_same_tables_as_the_whole_file_reader(name: str, request: pytest.Fix
     assert summary(indexed) == summary(whole)
     assert figure5(indexed) == figure5(whole) and figure6(indexed) == figure6(whole)
     assert predictors_table(indexed) == predictors_table(whole)
-    for trial in {1, 2, whole.trials[len(whole.trials) // 2].trial, whole.trials[-1].trial, whole.steps[-1].trial}:
+    numbers = {whole.steps[0].trial, whole.steps[-1].trial, *(record.trial for record in whole.trials[::7])}
+    for trial in numbers:
         assert figure5(indexed, trial=trial) == figure5(whole, trial=trial), trial
     for stage in {stage.stage for stage in whole.stages}:
         assert last_trials_of_stage(indexed, stage) == last_trials_of_stage(whole, stage)
