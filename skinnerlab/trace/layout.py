@@ -194,6 +194,10 @@ class SplitWriter:
                 self._finish_chunk(self._events)
                 self._events = _ChunkBuilder()
 
+    def flush(self) -> None:
+        """Finish the chunks being built now (as ``mcap.writer.Writer.flush`` does), so they reach the file."""
+        self._finish_chunks()
+
     def _finish_chunks(self) -> None:
         """Finish the event chunk, then the step chunk (either may be empty)."""
         self._finish_chunk(self._events)
