@@ -232,3 +232,16 @@ def test_a_kill_loses_steps_and_events_alike(tmp_path: Path) -> None:
             checked += 1
     writer.close()
     assert checked > 10
+
+
+def test_flush_puts_the_chunks_being_built_on_disk(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    written = records(30)[:-1]
+    writer = TraceWriter(path, metadata=METADATA, chunk_size=1_000_000)  # nothing would reach the disk by itself
+    writer.write_all(written)
+    writer._writer.flush()
+    killed = tmp_path / "killed.mcap"
+    killed.write_bytes(path.read_bytes())
+    writer.close()
+    trace = read_trace(killed)
+    assert trace.steps == steps_of(written) and len(trace.trials) == 3
