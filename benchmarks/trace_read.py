@@ -40,12 +40,16 @@ STARTUP_GOAL = 2.0
 
 
 def writer_key() -> str:
-    """A hash of the trace package's source: traces written by other code are cached apart."""
+    """A hash of the code that writes traces (the trace writer, its layout, the records): traces
+    written by other code are cached apart, and a change to the readers does not rewrite them."""
+    import skinnerlab.records
     import skinnerlab.trace
 
+    package = Path(skinnerlab.trace.__file__).parent
     digest = hashlib.sha256()
-    for path in sorted(Path(skinnerlab.trace.__file__).parent.glob("*.py")):
-        digest.update(path.name.encode() + path.read_bytes())
+    for path in [package / "writer.py", package / "layout.py", Path(skinnerlab.records.__file__)]:
+        if path.exists():
+            digest.update(path.name.encode() + path.read_bytes())
     return digest.hexdigest()[:12]
 
 
