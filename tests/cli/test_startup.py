@@ -6,11 +6,9 @@ then reports which modules it loaded; none of the heavy ones may be among them.
 
 from __future__ import annotations
 
-import ast
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -43,15 +41,6 @@ print(json.dumps(sorted(sys.modules)))
 """
 
 
-def _eager_trace_cli() -> bool:
-    """Whether skinnerlab/cli/trace.py (owned by the trace work) still imports the trace layer at its top."""
-    source = Path(__file__).resolve().parents[2] / "skinnerlab" / "cli" / "trace.py"
-    tree = ast.parse(source.read_text(encoding="utf-8"))
-    return any(
-        isinstance(node, ast.ImportFrom) and (node.module or "").startswith("skinnerlab.trace") for node in tree.body
-    )
-
-
 TYPER_OWN = ("pydantic", "pydantic_core")
 """typer 0.29 itself coerces a subcommand's parameters through pydantic TypeAdapters when it runs one."""
 
@@ -65,7 +54,6 @@ def _heavy(loaded: list[str], allowed: tuple[str, ...] = ()) -> list[str]:
     return sorted(name for name in loaded if within(name, HEAVY) and not within(name, allowed))
 
 
-@pytest.mark.xfail(_eager_trace_cli(), reason="cli/trace.py imports the trace layer at module level", strict=True)
 @pytest.mark.parametrize("arguments", [[], ["--version"], ["--help"], ["run", "--help"], ["plot", "merit", "--help"]])
 def test_the_command_tree_imports_nothing_heavy(arguments: list[str]) -> None:
     probe = PROBE.format(arguments=[arguments] if arguments else [])
