@@ -8,7 +8,8 @@ from the middle) and ``trace summary``. For each it prints the median wall time 
 runs and the peak resident memory of the process (``ru_maxrss`` from ``os.wait4``), for both sizes,
 and the ratio. The goals (issue 10, item 13): the long run at most 1.5x the short one's time, and at
 most 250 MB. Start-up (item 14): ``skinnerlab --version`` and ``trace view`` of the short trace
-against ``python -c "import typer"``, goal at most 2x.
+against ``python -c "import typer"``, goal at most 2x, beside a bare typer app with ``trace view``'s
+parameters that does nothing (typer's own floor for a command with parameters).
 
     .venv/bin/python benchmarks/trace_read.py [--big 1000000] [--small 4000] [--repeat 5]
 
@@ -37,6 +38,35 @@ MEMORY_GOAL_MB = 250
 """And its peak memory at most this many megabytes."""
 STARTUP_GOAL = 2.0
 """Start-up may take at most this multiple of ``python -c "import typer"``."""
+
+
+BARE_TYPER_VIEW = """
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+app = typer.Typer()
+
+
+@app.command()
+def view(
+    path: Annotated[Path | None, typer.Argument()] = None,
+    trial: Annotated[int | None, typer.Option()] = None,
+    steps: Annotated[str | None, typer.Option()] = None,
+) -> None:
+    print(path)
+
+
+@app.command()
+def other() -> None:
+    pass
+
+
+app()
+"""
+"""A typer app with ``trace view``'s parameters that does nothing: the floor of any such command, since
+typer (from 0.28) coerces a command's parameters through pydantic, which it imports for the purpose."""
 
 
 def writer_key() -> str:
@@ -188,15 +218,31 @@ def main() -> None:
         ]
         print(f"{steps:>10,} steps" + "".join(cells))
 
-    startup = [[sys.executable, "-c", "import typer"], [*cli, "--version"], [*cli, "trace", "view", str(small)]]
-    (typer_s, _), (version_s, _), (view_s, _) = measure(startup, options.repeat)
+    floor = cache / "bare_typer_view.py"
+    floor.write_text(BARE_TYPER_VIEW, encoding="utf-8")
+    startup = [
+        [sys.executable, "-c", "import typer"],
+        [sys.executable, str(floor), "view", str(small)],
+        [*cli, "--version"],
+        [*cli, "trace", "view", str(small)],
+    ]
+    (typer_s, _), (floor_s, _), (version_s, _), (view_s, _) = measure(startup, options.repeat)
     print(f"\nstart-up (median of {options.repeat}):")
     print(f"  python -c 'import typer'   {typer_s:.3f} s")
+    print(f"  a bare typer 'view'        {floor_s:.3f} s  {floor_s / typer_s:.2f}x import typer  (typer's own floor)")
     for name, seconds in (("skinnerlab --version", version_s), ("trace view SMALL", view_s)):
         ratio = seconds / typer_s
         verdict = "meets" if ratio <= STARTUP_GOAL else "MISSES"
-        print(f"  {name:<26} {seconds:.3f} s  {ratio:.2f}x import typer  {verdict} the goal")
-    figures["startup"] = {"import_typer_s": typer_s, "version_s": version_s, "view_small_s": view_s}
+        print(
+            f"  {name:<26} {seconds:.3f} s  {ratio:.2f}x import typer  {verdict} the goal"
+            f"  ({seconds / floor_s:.2f}x the bare typer command)"
+        )
+    figures["startup"] = {
+        "import_typer_s": typer_s,
+        "bare_typer_view_s": floor_s,
+        "version_s": version_s,
+        "view_small_s": view_s,
+    }
     if options.json:
         print(json.dumps(figures, indent=2))
 
