@@ -82,13 +82,29 @@ def learning_curve_command(
     ],
     out: Out,
     block: Annotated[int, typer.Option("--block", metavar="N", min=1, help="Trials per block.")] = 10,
+    protocol: Annotated[
+        str | None,
+        typer.Option(
+            "--protocol",
+            metavar="NAME",
+            help="Plot only the traces of this protocol (needed when RUNS hold several).",
+            show_default=False,
+        ),
+    ] = None,
     force: Force = False,
 ) -> None:
-    """Accuracy per block of trials: one line per seed, the median bold, stage boundaries marked."""
+    """Accuracy per block of trials: one line per seed, the median bold, stage boundaries marked.
+
+    Traces of several protocols are not drawn on one set of axes unless --protocol picks one.
+    """
     from skinnerlab.plots import check_plot_target, learning_curve  # matplotlib loads only when plotting
+    from skinnerlab.trace.across import choose_protocol, protocol_name
 
     check_plot_target(out, force=force, inputs=runs)  # a wrong or taken --out fails before any trace is read
-    learning_curve(_load_runs(runs), out, block=block, force=force)
+    traces, others = choose_protocol(_load_runs(runs), protocol, protocol_name, doing="plot")
+    if others:
+        print(f"note: left out {len(others)} trace(s) of other protocols", file=sys.stderr)
+    learning_curve(traces, out, block=block, force=force)
     _wrote(out)
 
 

@@ -16,10 +16,10 @@ import json
 import stat
 import statistics
 from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
 from skinnerlab.trace.indexed import with_trace
@@ -31,14 +31,17 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MixedProtocolsError",
+    "choose_protocol",
     "expand_runs",
     "not_a_file",
+    "protocol_name",
     "protocol_stages",
     "summarize_traces",
     "summary_table_across",
 ]
 
 Number = int | float
+T = TypeVar("T")
 UNKNOWN_PROTOCOL = "?"
 """How a trace without a protocol name in its ``run`` metadata is counted and listed."""
 
@@ -171,24 +174,32 @@ def _completed_every_stage(trace: _Seen, expected: Sequence[str]) -> bool:
     return set(trace.protocol_stages or expected) <= trace.ended
 
 
-def _choose_protocol(seen: list[_Seen], protocol: str | None) -> tuple[list[_Seen], list[dict[str, str]]]:
-    """The traces of one protocol, and the others as ``{"path", "protocol"}``; a mixture needs a choice."""
-    counts = Counter(trace.protocol for trace in seen)
+def choose_protocol(
+    items: Sequence[T], protocol: str | None, name_of: Callable[[T], str], doing: str = "summarize"
+) -> tuple[list[T], list[T]]:
+    """The items (traces) of one protocol and the others; a mixture of protocols needs ``protocol`` named.
+
+    ``name_of`` gives an item's protocol name; ``doing`` words the refusal ("summarize", "plot").
+    """
+    counts = Counter(name_of(item) for item in items)
     if protocol is None:
         if len(counts) <= 1:
-            return seen, []
+            return list(items), []
         listed = ", ".join(f"{name} ({count} trace{'s' * (count != 1)})" for name, count in sorted(counts.items()))
         raise MixedProtocolsError(
-            f"the traces are of {len(counts)} protocols, {listed}; summarize one at a time with --protocol NAME"
+            f"the traces are of {len(counts)} protocols, {listed}; {doing} one at a time with --protocol NAME"
         )
     if protocol not in counts:
         found = ", ".join(sorted(counts)) or "none"
         raise TraceError(
             f"no trace of protocol '{protocol}' (the traces are of: {found})" + did_you_mean(protocol, counts)
         )
-    chosen = [trace for trace in seen if trace.protocol == protocol]
-    others = [{"path": str(trace.path), "protocol": trace.protocol} for trace in seen if trace.protocol != protocol]
-    return chosen, others
+    return [item for item in items if name_of(item) == protocol], [item for item in items if name_of(item) != protocol]
+
+
+def protocol_name(trace: Trace) -> str:
+    """The protocol a trace is of, from its ``run`` metadata, or ``?``."""
+    return trace.run_metadata.get("protocol") or UNKNOWN_PROTOCOL
 
 
 def summarize_traces(
@@ -209,7 +220,8 @@ def summarize_traces(
             seen.append(_see(path))
         except SkinnerlabError as error:
             unreadable.append({"path": str(path), "error": str(error)})
-    traces, excluded = _choose_protocol(seen, protocol)
+    traces, others = choose_protocol(seen, protocol, lambda trace: trace.protocol)
+    excluded = [{"path": str(trace.path), "protocol": trace.protocol} for trace in others]
     summaries = [trace.figures for trace in traces]
     order = _stage_order(traces)
 

@@ -129,3 +129,21 @@ def test_our_plots_are_redrawn_and_any_other_file_needs_force(runner: CliRunner,
         assert notes.read_text() == "<svg>my own drawing</svg>"
         assert runner.invoke(app, ["plot", *arguments, "--out", str(notes), "--force"]).exit_code == 0, arguments
         assert "my own drawing" not in notes.read_text()
+
+
+def test_a_learning_curve_does_not_mix_protocols(runner: CliRunner, runs: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    (folder / "dmts-seed0.mcap").write_bytes((runs / "dmts-seed0.mcap").read_bytes())
+    magazine = DMTS.with_name("magazine.yaml")
+    run_protocol(magazine, seed=1, subject="random", out=folder / "magazine-seed1.mcap", max_steps=200)
+    out = tmp_path / "lc.png"
+    result = runner.invoke(app, ["plot", "learning-curve", str(folder), "--out", str(out)])
+    assert result.exit_code == 1 and not out.exists()
+    assert "the traces are of 2 protocols, dmts (1 trace), magazine (1 trace); plot one at a time" in result.stderr
+    result = runner.invoke(app, ["plot", "learning-curve", str(folder), "--protocol", "dmst", "--out", str(out)])
+    assert result.exit_code == 1 and "did you mean 'dmts'?" in result.stderr
+    result = runner.invoke(app, ["plot", "learning-curve", str(folder), "--protocol", "dmts", "--out", str(out)])
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == "note: left out 1 trace(s) of other protocols\n"
+    check_png(out)
