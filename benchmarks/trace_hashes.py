@@ -1,0 +1,64 @@
+"""The sha256 of every shipped protocol's trace, per subject and seed: a check that a change keeps behaviour.
+
+A refactoring, or speed work, must leave every run exactly as it was. Run this before the change
+(``--save before.json``) and after it (``--check before.json``): it writes each protocol's trace for
+seeds 0-2 with its own subject and with the random subject (``--max-steps`` bounds the long ones),
+and compares the bytes' digests. Traces are byte-identical for the same protocol text and seed, so
+any difference is a change of behaviour, or of the trace format (which then needs saying).
+
+    .venv/bin/python benchmarks/trace_hashes.py --save /tmp/before.json
+    .venv/bin/python benchmarks/trace_hashes.py --check /tmp/before.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+from skinnerlab.run import run_protocol
+
+PROTOCOLS = sorted((Path(__file__).resolve().parents[1] / "protocols").glob("*.yaml"))
+
+
+def digests(seeds: list[int], max_steps: int) -> dict[str, str]:
+    """``{"<protocol> <subject> seed<N>": sha256}`` for every shipped protocol, its own subject and random."""
+    found: dict[str, str] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for protocol in PROTOCOLS:
+            for subject in (None, "random"):
+                for seed in seeds:
+                    out = Path(folder) / f"{protocol.stem}-{subject}-{seed}.mcap"
+                    run_protocol(protocol, seed=seed, subject=subject, out=out, max_steps=max_steps)
+                    key = f"{protocol.stem} {subject or 'own'} seed{seed}"
+                    found[key] = hashlib.sha256(out.read_bytes()).hexdigest()
+                    print(f"{key}: {found[key][:16]}", file=sys.stderr)
+    return found
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1")
+    parser.add_argument("--max-steps", type=int, default=5000, help="bound on each run")
+    action = parser.add_mutually_exclusive_group(required=True)
+    action.add_argument("--save", type=Path, help="write the digests to this JSON file")
+    action.add_argument("--check", type=Path, help="compare with the digests in this JSON file")
+    options = parser.parse_args()
+    found = digests(list(range(options.seeds)), options.max_steps)
+    if options.save is not None:
+        options.save.write_text(json.dumps(found, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+        print(f"{len(found)} traces' digests saved to {options.save}")
+        return
+    expected = json.loads(options.check.read_text(encoding="utf-8"))
+    differ = sorted(key for key in expected.keys() | found.keys() if expected.get(key) != found.get(key))
+    for key in differ:
+        print(f"differs: {key}")
+    print(f"{len(found) - len(differ)} of {len(found)} traces byte-identical")
+    sys.exit(1 if differ else 0)
+
+
+if __name__ == "__main__":
+    main()
