@@ -10,7 +10,7 @@ Before any of them, :func:`load_protocol` reads the file through
 as ``/dev/zero``) of at most ``MAX_FILE_BYTES`` (5 MiB) of UTF-8 text, every other encoding named
 and every bad byte located. The YAML pass then holds a document to ``MAX_NODES`` (50,000) nodes
 with its aliases expanded and ``MAX_DEPTH`` (100) levels of nesting (see
-:mod:`skinnerlab.protocol.source`), so no protocol file can make loading hang or run out of memory.
+:mod:`skinnerlab.protocol.yaml_loader`), so no protocol file can make loading hang or run out of memory.
 """
 
 from __future__ import annotations
@@ -27,8 +27,10 @@ from skinnerlab.errors import Problem, ProtocolError, did_you_mean
 from skinnerlab.parameters import SubjectParameters
 from skinnerlab.protocol.check import Finding, check_protocol
 from skinnerlab.protocol.model import Protocol
-from skinnerlab.protocol.source import YamlDocument, load_yaml, scalar_position, validation_problems
+from skinnerlab.protocol.scalar_positions import scalar_position
 from skinnerlab.protocol.textfile import read_text_file
+from skinnerlab.protocol.validation_problems import validation_problems
+from skinnerlab.protocol.yaml_document import YamlDocument, load_yaml
 
 __all__ = ["LoadedProtocol", "Override", "load_protocol", "parse_override", "read_protocol"]
 

@@ -13,8 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from skinnerlab.errors import Problem, ProtocolError
-from skinnerlab.protocol import read_protocol, source
-from skinnerlab.protocol.source import MAX_DEPTH, MAX_NODES, load_yaml
+from skinnerlab.protocol import read_protocol, yaml_loader
+from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_loader import MAX_DEPTH, MAX_NODES
 
 
 def yaml_problem(text: str) -> Problem:
@@ -131,7 +132,7 @@ def test_an_alias_inside_the_node_it_names_is_refused() -> None:
 
 
 def test_the_limit_counts_nodes_exactly(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(source, "MAX_NODES", 20)
+    monkeypatch.setattr(yaml_loader, "MAX_NODES", 20)
     # root mapping, 2 keys, the list &a (1 + 3 items) and the list of 3 aliases of it (1 + 3 * 4)
     exactly = "a: &a [1, 2, 3]\nb: [*a, *a, *a]\n"
     assert expanded_size(load_yaml(exactly, "p.yaml").data) == 20
@@ -161,7 +162,7 @@ def aliased_documents(draw: st.DrawFn) -> str:
 def test_a_document_loads_exactly_when_its_expanded_size_is_within_the_limit(text: str, limit: int) -> None:
     size = expanded_size(yaml.safe_load(text))
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(source, "MAX_NODES", limit)
+        patch.setattr(yaml_loader, "MAX_NODES", limit)
         if size <= limit:
             assert load_yaml(text, "p.yaml").data == yaml.safe_load(text)
         else:
