@@ -62,9 +62,9 @@ def read_protocol(text: str, filename: str, overrides: Iterable[Override | str] 
     if findings:
         located = []
         for finding in findings:
-            override = overridden(finding.loc, parsed, data)
-            if override is not None:
-                located.append(override_problem(override, finding.loc, finding.message))
+            owner = overridden(finding.loc, parsed, data)
+            if owner is not None:
+                located.append(override_problem(owner, finding.loc, finding.message))
             else:
                 line, column = _finding_position(document, finding)
                 located.append(Problem(filename, line, column, finding.message))

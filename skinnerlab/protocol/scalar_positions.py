@@ -176,13 +176,13 @@ def _flow_spots(value: str, chars: list[_Char], *, quote: str | None) -> list[tu
         text.append(char)
         result.append(spot)
 
-    for char, spot, _literal in stripped(0):
-        emit(char, spot)
+    for decoded, spot, _literal in stripped(0):
+        emit(decoded, spot)
     number = 1
     while number < len(lines):
         if breaks[number - 1][1]:  # an escaped line break joins the lines with nothing
-            for char, spot, _literal in stripped(number):
-                emit(char, spot)
+            for decoded, spot, _literal in stripped(number):
+                emit(decoded, spot)
             number += 1
             continue
         empty = 0
@@ -194,8 +194,8 @@ def _flow_spots(value: str, chars: list[_Char], *, quote: str | None) -> list[tu
                 emit("\n", breaks[number - empty + extra][0])
         else:
             emit(" ", breaks[number - 1][0])
-        for char, spot, _literal in stripped(number):
-            emit(char, spot)
+        for decoded, spot, _literal in stripped(number):
+            emit(decoded, spot)
         number += 1
     return result if "".join(text) == value else None
 

@@ -37,9 +37,9 @@ Loc = Sequence[str | int]
 
 
 class _Step(NamedTuple):
-    """One segment of a ``loc`` found in the document: its index, the key node (if any), the node."""
+    """One segment of a ``loc`` found in the document: its index in ``loc``, the key node (if any), the node."""
 
-    index: int
+    at: int
     segment: str | int
     key: yaml.Node | None
     node: yaml.Node
@@ -79,8 +79,8 @@ class YamlDocument:
             return mark_position(self.root.start_mark)
         last = steps[-1]
         if last.key is not None:
-            at_key = key and last.index == len(loc) - 1
-            bad_key = last.index == len(loc) - 2 and loc[-1] == "[key]"
+            at_key = key and last.at == len(loc) - 1
+            bad_key = last.at == len(loc) - 2 and loc[-1] == "[key]"
             empty = isinstance(last.node, yaml.ScalarNode) and last.node.value == "" and not last.node.style
             if at_key or bad_key or empty:
                 return mark_position(last.key.start_mark)
@@ -92,7 +92,7 @@ class YamlDocument:
 
     def segments_found(self, loc: Loc) -> set[int]:
         """The indices of the segments of ``loc`` that are in the document (not union tags, say)."""
-        return {step.index for step in self._walk(loc)}
+        return {step.at for step in self._walk(loc)}
 
     def _walk(self, loc: Loc) -> list[_Step]:
         node = self.root

@@ -17,7 +17,7 @@ Nothing here knows about protocols.
 from __future__ import annotations
 
 import re
-from typing import Any
+from typing import Any, ClassVar
 
 import yaml
 from yaml.constructor import ConstructorError
@@ -48,8 +48,8 @@ class CoreSchemaLoader(yaml.SafeLoader):
     (``<<: [*a, *a]``, nested) nor ``[[[[...`` can take more than a moment or much memory.
     """
 
-    yaml_implicit_resolvers: dict[str | None, list[tuple[str, re.Pattern[str]]]] = {}  # noqa: RUF012
-    yaml_constructors: dict[str | None, Any] = {}  # noqa: RUF012
+    yaml_implicit_resolvers: dict[str | None, list[tuple[str, re.Pattern[str]]]] = {}  # noqa: RUF012 (an instance variable in the stubs)
+    yaml_constructors: ClassVar[dict[str | None, Any]] = {}
 
     def __init__(self, stream: str) -> None:
         super().__init__(stream)
@@ -57,7 +57,7 @@ class CoreSchemaLoader(yaml.SafeLoader):
         self._depth = 0  # collections open around the node being composed
         self._sizes: dict[int, int] = {}  # id(node) -> its size with aliases expanded, once complete
 
-    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
         event = self.peek_event()
         if isinstance(event, yaml.AliasEvent):
             node = super().compose_node(parent, index)
