@@ -68,7 +68,7 @@ def read_protocol(text: str, filename: str, overrides: Iterable[Override | str] 
             else:
                 line, column = _finding_position(document, finding)
                 located.append(Problem(filename, line, column, finding.message))
-        raise ProtocolError(sorted(set(located), key=lambda p: (p.file, p.line, p.column)))
+        raise ProtocolError(sorted(set(located), key=lambda p: (p.file, p.line, p.column, p.message)))
     return LoadedProtocol(protocol, text, filename, parsed)
 
 
