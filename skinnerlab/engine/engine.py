@@ -1,26 +1,29 @@
-"""The engine: drives the box, the trainer and the subject, step by step, and emits records.
+"""The engine: one run of a protocol, stepped from outside, and :func:`simulate`, which steps it to the end.
 
 One run: the trainer starts the first stage; then each step the box says what the subject
 perceives and may do, the subject acts, the step is recorded, and the trainer and the box apply
-what the action, the percepts and the timers cause. All randomness comes from generators seeded
-by the run's one seed (the box's and the subject's streams are separate, so the same seed gives
-the same trial sequence whatever subject runs). No I/O: records go to a sink.
+what the action, the percepts and the timers cause. :class:`Engine` holds that loop's state and
+runs one step per :meth:`Engine.step`, in Gymnasium's reset/step shape, so a Gymnasium adapter or
+a live trainer drives the very loop :func:`simulate` drives. All randomness comes from generators
+seeded by the run's one seed (the box's and the subject's streams are separate, so the same seed
+gives the same trial sequence whatever subject runs). No I/O and no waiting: records go to a sink.
 """
 
 from __future__ import annotations
 
 import random
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
-from skinnerlab.box.simulator import BoxSimulator
+from skinnerlab.box.simulator import BoxSimulator, Glimpse
 from skinnerlab.engine.sink import RecordSink
 from skinnerlab.engine.trainer import Trainer
-from skinnerlab.errors import SkinnerlabError
+from skinnerlab.errors import SkinnerlabError, did_you_mean
 from skinnerlab.protocol.model import Box, Protocol
-from skinnerlab.records import RunRecord, StageRecord, StepRecord
-from skinnerlab.subjects import Observation, Subject, SubjectContext, create_subject
+from skinnerlab.records import Record, RunRecord, StageRecord, StepRecord
+from skinnerlab.subjects import Decision, Observation, Subject, SubjectContext, create_subject
 
-__all__ = ["RunEnding", "SubjectError", "generator", "simulate", "subject_context"]
+__all__ = ["Engine", "RunEnding", "StepOutcome", "SubjectError", "generator", "simulate", "subject_context"]
 
 
 class SubjectError(SkinnerlabError):
@@ -51,6 +54,264 @@ class RunEnding:
     stages_completed: int = 0
 
 
+class StepOutcome(NamedTuple):
+    """What one :meth:`Engine.step` did."""
+
+    record: StepRecord | None  # the step's record; None when a script ran out instead of acting
+    ended: list[Record]  # the trial and stage records of what ended at this step (the trainer's)
+    ending: RunEnding | None  # how the run ended, when it ended with this step
+
+    @property
+    def done(self) -> bool:
+        """Whether the run is over (the last stage ended, ``max_steps``, a script ran out)."""
+        return self.ending is not None
+
+
+#: The one glimpse there is before a run's first observation.
+_UNSEEN = Glimpse((), (), ())
+
+
+class Engine:
+    """One run of ``protocol`` with ``subject`` (default: the protocol's), stepped from outside.
+
+    ``engine.reset()`` starts a run (again, with the same ``seed`` or a new one); each
+    ``engine.step()`` runs one step and returns a :class:`StepOutcome`; after the step that ends
+    the run, ``engine.done`` is true and ``engine.ending`` says why and how it went. Every record
+    goes to ``sink``. ``max_steps`` replaces the protocol's limit, up or down; without it the
+    protocol's applies. A subject the engine makes is made again, from the seed, at each reset;
+    one the caller passes is used as it is.
+
+    Between steps, from outside (a Gymnasium adapter, a live trainer; the engine never waits):
+
+    - :attr:`observation` is what the subject has at the coming step: its percepts, the actions
+      available and the primary reinforcers received (a reward's source);
+    - ``step(Decision(action))`` takes that step's action from outside instead of asking the
+      subject (the subject is not asked at that step; ``Decision(None)`` does nothing);
+    - :meth:`set_device` sets a device before the coming step is observed (a trainer's button
+      pressed by hand, a toy presented), and :meth:`end` ends the run now (a quit), closing its
+      records as a Ctrl-C does. The trainer's own choices (moving to the next stage, a stage left
+      to a person) are :class:`~skinnerlab.engine.trainer.Trainer`'s, reached as ``engine.trainer``.
+    """
+
+    box: BoxSimulator
+    trainer: Trainer
+    subject: Subject
+
+    def __init__(
+        self,
+        protocol: Protocol,
+        sink: RecordSink,
+        *,
+        seed: int = 0,
+        subject: Subject | None = None,
+        max_steps: int | None = None,
+    ) -> None:
+        self.protocol = protocol
+        self.sink = sink
+        self.seed = seed
+        self.max_steps = max_steps if max_steps is not None else protocol.max_steps  # the caller's request wins
+        self.t = 0  # the coming step
+        self.ending: RunEnding | None = None
+        self._given_subject = subject
+        self._started = False
+        self._closing = False  # set once the run's closing records are being written
+        self._recorded = -1  # the last step whose StepRecord was (being) written
+        self._stages: list[StageRecord] = []
+        self._glimpse = _UNSEEN  # what the box showed at the coming step, once observed
+        self._observation: Observation | None = None  # None until the coming step is observed
+
+    # -- the run, in Gymnasium's shape ----------------------------------------------------------
+
+    @property
+    def done(self) -> bool:
+        """Whether the run has ended (call :meth:`reset` to start another)."""
+        return self.ending is not None
+
+    def reset(self, *, seed: int | None = None) -> None:
+        """Start a run (with ``seed``, else the engine's): a new box and trainer, the first stage begun.
+
+        The records go on to the same sink; a run that had not ended gets no closing records
+        (call :meth:`end` first for those).
+        """
+        if seed is not None:
+            self.seed = seed
+        protocol = self.protocol
+        self.box = box = BoxSimulator(protocol.box)
+        self.trainer = trainer = Trainer(protocol, generator(self.seed, "box"))
+        if self._given_subject is None:
+            self.subject = create_subject(
+                protocol.subject, subject_context(protocol.box), generator(self.seed, "subject")
+            )
+        else:
+            self.subject = self._given_subject
+        self.t = 0
+        self.ending = None
+        self._started = True
+        self._closing = False
+        self._recorded = -1
+        self._stages = []
+        self._glimpse = _UNSEEN
+        self._observation = None
+        assignments: list[tuple[str, str]] = []
+        trainer.begin(box.situation, assignments)
+        box.set_devices(assignments)
+        self._close_if_over()
+
+    def step(self, decision: Decision | None = None) -> StepOutcome:
+        """Run one step: observe, act (the subject, or ``decision`` given from outside), record, advance.
+
+        Raises :class:`SubjectError` if the action is not available, and ``RuntimeError`` before
+        :meth:`reset` or after the run has ended, as Gymnasium's ``ResetNeeded`` does.
+        """
+        if self.ending is not None or not self._started:
+            raise RuntimeError(self._reset_needed("call Engine.step()"))
+        t = self.t
+        observation = self._observation
+        if observation is None:
+            observation = self._observe()
+        self._observation = None
+        glimpse = self._glimpse
+        available = glimpse.available
+        subject = self.subject
+        external = decision is not None
+        if decision is None:
+            decision = subject.act(observation)
+        if decision.stop:
+            return StepOutcome(None, [], self._close("script"))
+        action = decision.action
+        if action is not None and action not in available:
+            chooser = "the decision given to Engine.step" if external else f"the {self._subject_name()} subject"
+            raise SubjectError(
+                f"step {t}: {chooser} chose {action}, which is not available "
+                f"(available: {', '.join(map(str, available)) or 'none'})"
+            )
+        box, trainer, write = self.box, self.trainer, self.sink.write
+        situation = box.situation
+        situation.action = action
+        self._recorded = t  # set first: a Ctrl-C during the write must not close the run before t
+        record = StepRecord.model_construct(
+            t=t,
+            stage=trainer.stage_name,
+            trial=trainer.upcoming_trial,
+            phase=trainer.phase_name,
+            internal=[str(p) for p in decision.internal],
+            percepts=[str(p) for p in glimpse.percepts],
+            available=[str(p) for p in available],
+            action=None if action is None else str(action),
+            predictor=decision.predictor,
+            requested_by=decision.requested_by,
+            devices=box.devices,
+            received=[str(p) for p in glimpse.received],
+        )
+        write(record)
+        for event in subject.events():
+            write(event)
+        assignments: list[tuple[str, str]] = []
+        ended = trainer.end_of_step(t, situation, assignments, len(observation.reinforcers))
+        for ended_record in ended:
+            write(ended_record)
+            if isinstance(ended_record, StageRecord):
+                self._stages.append(ended_record)
+                for snapshot in subject.snapshot(t):
+                    write(snapshot)
+        box.advance(assignments, action)
+        self.t = t + 1
+        return StepOutcome(record, ended, self._close_if_over())
+
+    def end(self) -> RunEnding:
+        """End the run now, as a Ctrl-C does (reason ``interrupted``): the open trial and stage get
+        their records and a RunRecord is written, so the trace is complete. A run already ended
+        keeps its ending."""
+        if not self._started:
+            raise RuntimeError(self._reset_needed("call Engine.end()"))
+        if self.ending is not None:
+            return self.ending
+        return self._close("interrupted")
+
+    # -- between steps --------------------------------------------------------------------------
+
+    @property
+    def observation(self) -> Observation:
+        """What the subject has at the coming step: percepts, available actions, primary reinforcers
+        received. The box is observed when this is first read (or by :meth:`step`), once a step."""
+        if self.ending is not None or not self._started:
+            raise RuntimeError(self._reset_needed("read Engine.observation"))
+        observation = self._observation
+        return observation if observation is not None else self._observe()
+
+    def set_device(self, device: str, state: str) -> None:
+        """Set ``device`` to ``state`` between steps, as a trial's entry effects are: no time passes.
+
+        The coming step sees it: in its percepts and available actions, and a reinforcer whose
+        ``when`` it makes hold is received at that step if its delay is 0 (a trainer's press at
+        step t is received at t+1, §4.2). A stage's extinction does not withhold it. It must come
+        before the coming step is observed (before :attr:`observation` is read).
+        """
+        if self.ending is not None or not self._started:
+            raise RuntimeError(self._reset_needed("call Engine.set_device()"))
+        if self._observation is not None:
+            raise RuntimeError(f"step {self.t} is already observed: set devices before reading Engine.observation")
+        devices = self.protocol.box.devices
+        if device not in devices:
+            raise ValueError(f"the box has no device '{device}'" + did_you_mean(device, devices))
+        states = devices[device].states
+        if state not in states:
+            raise ValueError(f"device '{device}' has no state '{state}' (states: {', '.join(states)})")
+        self.box.set_devices([(device, state)])
+
+    # -- inside -----------------------------------------------------------------------------------
+
+    def _observe(self) -> Observation:
+        """Observe the box at the coming step (which uses up the reinforcers received)."""
+        glimpse = self.box.observe(self.t, self.trainer.withheld_reinforcers)
+        self._glimpse = glimpse
+        primary = self.box.primary_reinforcers
+        received = frozenset(r for r in glimpse.received if r in primary) if glimpse.received else frozenset()
+        observation = Observation(self.t, frozenset(self.box.situation.percepts), glimpse.available, received)
+        self._observation = observation
+        return observation
+
+    def _close_if_over(self) -> RunEnding | None:
+        """Close the run if the last stage has ended or the step limit is reached."""
+        if self.trainer.finished:
+            return self._close("completed")
+        if self.max_steps is not None and self.t >= self.max_steps:
+            return self._close("max_steps")
+        return None
+
+    def _close(self, reason: str) -> RunEnding:
+        """Write the closing records (the open trial and stage, the predictors, the RunRecord)."""
+        self._closing = True
+        t, trainer, write = self.t, self.trainer, self.sink.write
+        # The last step that ran: a Ctrl-C between a step's record and the next step must not make
+        # the closing records go back in time.
+        last = max(t - 1, self._recorded, 0)
+        if not trainer.finished:
+            for record in trainer.abort(last, reason):
+                write(record)
+                if isinstance(record, StageRecord):
+                    self._stages.append(record)
+            for snapshot in self.subject.snapshot(last):
+                write(snapshot)
+        write(RunRecord.model_construct(t=last, reason=reason, steps=t, stages_completed=trainer.stages_completed))
+        self.ending = RunEnding(reason, t, self._stages, trainer.stages_completed)
+        return self.ending
+
+    def _subject_name(self) -> str:
+        return self.subject.kind or type(self.subject).__name__
+
+    def _reset_needed(self, doing: str) -> str:
+        """Gymnasium's ``ResetNeeded`` wording, for this engine."""
+        if not self._started:
+            return f"Cannot {doing} before calling Engine.reset()"
+        assert self.ending is not None
+        ending = self.ending
+        return (
+            f"Cannot {doing} after the run has ended ({ending.reason} after {ending.steps} steps) "
+            "before calling Engine.reset()"
+        )
+
+
 def simulate(
     protocol: Protocol,
     sink: RecordSink,
@@ -65,79 +326,14 @@ def simulate(
     down; without it, at the protocol's), when a script runs out, or on Ctrl-C; in every case the
     open trial and stage are closed and a RunRecord written, so the trace is complete.
     """
-    box = BoxSimulator(protocol.box)
-    trainer = Trainer(protocol, generator(seed, "box"))
-    if subject is None:
-        subject = create_subject(protocol.subject, subject_context(protocol.box), generator(seed, "subject"))
-    limit = max_steps if max_steps is not None else protocol.max_steps  # the caller's request wins
-    primary = box.primary_reinforcers
-    situation = box.situation
-    write = sink.write
-    stages: list[StageRecord] = []
-    assignments: list[tuple[str, str]] = []
-    trainer.begin(situation, assignments)
-    box.set_devices(assignments)
-    t = 0
-    recorded = -1  # the last step whose StepRecord was (being) written
-    reason = "completed"
+    engine = Engine(protocol, sink, seed=seed, subject=subject, max_steps=max_steps)
+    engine.reset()
     try:
-        while not trainer.finished:
-            if limit is not None and t >= limit:
-                reason = "max_steps"
-                break
-            glimpse = box.observe(t, trainer.withheld_reinforcers)
-            received = frozenset(r for r in glimpse.received if r in primary) if glimpse.received else frozenset()
-            available = glimpse.available
-            decision = subject.act(Observation(t, frozenset(situation.percepts), available, received))
-            if decision.stop:
-                reason = "script"
-                break
-            action = decision.action
-            if action is not None and action not in available:
-                raise SubjectError(
-                    f"step {t}: the {subject.kind or type(subject).__name__} subject chose {action}, which is "
-                    f"not available (available: {', '.join(map(str, available)) or 'none'})"
-                )
-            situation.action = action
-            recorded = t  # set first: a Ctrl-C during the write must not close the run before t
-            write(
-                StepRecord.model_construct(
-                    t=t,
-                    stage=trainer.stage_name,
-                    trial=trainer.upcoming_trial,
-                    phase=trainer.phase_name,
-                    internal=[str(p) for p in decision.internal],
-                    percepts=[str(p) for p in glimpse.percepts],
-                    available=[str(p) for p in available],
-                    action=None if action is None else str(action),
-                    predictor=decision.predictor,
-                    requested_by=decision.requested_by,
-                    devices=box.devices,
-                    received=[str(p) for p in glimpse.received],
-                )
-            )
-            for record in subject.events():
-                write(record)
-            assignments = []
-            for record in trainer.end_of_step(t, situation, assignments, len(received)):
-                write(record)
-                if isinstance(record, StageRecord):
-                    stages.append(record)
-                    for snapshot in subject.snapshot(t):
-                        write(snapshot)
-            box.advance(assignments, action)
-            t += 1
+        while engine.ending is None:
+            engine.step()
     except KeyboardInterrupt:
-        reason = "interrupted"
-    # The last step that ran: a Ctrl-C between a step's record and the next step must not make
-    # the closing records go back in time.
-    last = max(t - 1, recorded, 0)
-    if not trainer.finished:
-        for record in trainer.abort(last, reason):
-            write(record)
-            if isinstance(record, StageRecord):
-                stages.append(record)
-        for snapshot in subject.snapshot(last):
-            write(snapshot)
-    write(RunRecord.model_construct(t=last, reason=reason, steps=t, stages_completed=trainer.stages_completed))
-    return RunEnding(reason, t, stages, trainer.stages_completed)
+        if engine._closing:  # a Ctrl-C while the closing records are written ends the run unclosed
+            raise
+        engine.end()
+    assert engine.ending is not None
+    return engine.ending
