@@ -108,6 +108,7 @@ class Engine:
     ) -> None:
         self.protocol = protocol
         self.sink = sink
+        self._write = sink.write
         self.seed = seed
         self.max_steps = max_steps if max_steps is not None else protocol.max_steps  # the caller's request wins
         self.t = 0  # the coming step
@@ -117,6 +118,7 @@ class Engine:
         self._closing = False  # set once the run's closing records are being written
         self._recorded = -1  # the last step whose StepRecord was (being) written
         self._stages: list[StageRecord] = []
+        self._ended: list[Record] = []  # what the trainer ended at the last step
         self._glimpse = _UNSEEN  # what the box showed at the coming step, once observed
         self._observation: Observation | None = None  # None until the coming step is observed
 
@@ -150,6 +152,7 @@ class Engine:
         self._closing = False
         self._recorded = -1
         self._stages = []
+        self._ended = []
         self._glimpse = _UNSEEN
         self._observation = None
         assignments: list[tuple[str, str]] = []
@@ -163,6 +166,11 @@ class Engine:
         Raises :class:`SubjectError` if the action is not available, and ``RuntimeError`` before
         :meth:`reset` or after the run has ended, as Gymnasium's ``ResetNeeded`` does.
         """
+        record = self._step(decision)
+        return StepOutcome(record, self._ended, self.ending)
+
+    def _step(self, decision: Decision | None) -> StepRecord | None:
+        """The step itself: :meth:`step` without its outcome (which :func:`simulate` does not need)."""
         if self.ending is not None or not self._started:
             raise RuntimeError(self._reset_needed("call Engine.step()"))
         t = self.t
@@ -177,7 +185,9 @@ class Engine:
         if decision is None:
             decision = subject.act(observation)
         if decision.stop:
-            return StepOutcome(None, [], self._close("script"))
+            self._ended = []
+            self._close("script")
+            return None
         action = decision.action
         if action is not None and action not in available:
             chooser = "the decision given to Engine.step" if external else f"the {self._subject_name()} subject"
@@ -185,7 +195,7 @@ class Engine:
                 f"step {t}: {chooser} chose {action}, which is not available "
                 f"(available: {', '.join(map(str, available)) or 'none'})"
             )
-        box, trainer, write = self.box, self.trainer, self.sink.write
+        box, trainer, write = self.box, self.trainer, self._write
         situation = box.situation
         situation.action = action
         self._recorded = t  # set first: a Ctrl-C during the write must not close the run before t
@@ -214,9 +224,11 @@ class Engine:
                 self._stages.append(ended_record)
                 for snapshot in subject.snapshot(t):
                     write(snapshot)
+        self._ended = ended
         box.advance(assignments, action)
         self.t = t + 1
-        return StepOutcome(record, ended, self._close_if_over())
+        self._close_if_over()
+        return record
 
     def end(self) -> RunEnding:
         """End the run now, as a Ctrl-C does (reason ``interrupted``): the open trial and stage get
@@ -282,7 +294,7 @@ class Engine:
     def _close(self, reason: str) -> RunEnding:
         """Write the closing records (the open trial and stage, the predictors, the RunRecord)."""
         self._closing = True
-        t, trainer, write = self.t, self.trainer, self.sink.write
+        t, trainer, write = self.t, self.trainer, self._write
         # The last step that ran: a Ctrl-C between a step's record and the next step must not make
         # the closing records go back in time.
         last = max(t - 1, self._recorded, 0)
@@ -328,9 +340,10 @@ def simulate(
     """
     engine = Engine(protocol, sink, seed=seed, subject=subject, max_steps=max_steps)
     engine.reset()
+    step = engine._step  # the step without a StepOutcome each time
     try:
         while engine.ending is None:
-            engine.step()
+            step(None)
     except KeyboardInterrupt:
         if engine._closing:  # a Ctrl-C while the closing records are written ends the run unclosed
             raise

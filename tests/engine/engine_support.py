@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Sequence
 from functools import cache
 from pathlib import Path
@@ -80,6 +81,31 @@ def run(protocol: Protocol, subject: Subject | None = None, *, seed: int = 0, ma
     sink = ListSink()
     simulate(protocol, sink, seed=seed, subject=subject, max_steps=max_steps)
     return Run(sink)
+
+
+def check_closed(records: Run, reason: str, steps: int, last_stage: str | None = None) -> None:
+    """The run ended for ``reason`` after ``steps`` steps, every trial and stage that ran closed, in time."""
+    run_record = records.run
+    assert (run_record.reason, run_record.steps, run_record.t) == (reason, steps, steps - 1)
+    assert [s.t for s in records.steps] == list(range(steps))
+    # Every stage that ran has a StageRecord, in order, the last one closed with the run's reason.
+    ran = [stage for stage, _ in itertools.groupby(s.stage for s in records.steps)]
+    assert [s.stage for s in records.stages] == ran
+    assert records.stages[-1].reason == (last_stage or reason)
+    assert records.stages[-1].t == steps - 1
+    # Every trial that ran has a TrialRecord; one still open at the end is closed on the last step.
+    started = sorted({s.trial for s in records.steps if s.phase is not None})
+    assert [t.trial for t in records.trials] == started
+    last_step = records.steps[-1]
+    if last_step.phase is not None:
+        assert records.trials[-1].trial == last_step.trial
+        assert records.trials[-1].t == steps - 1
+    # The stage record's figures are those of its trials.
+    for stage in records.stages:
+        trials = [t for t in records.trials if t.stage == stage.stage and stage.start <= t.start <= stage.t]
+        assert stage.trials == len(trials)
+        assert stage.correct == sum(t.outcome == "correct" for t in trials)
+        assert stage.omissions == sum(t.outcome == "omission" for t in trials)
 
 
 @cache

@@ -6,7 +6,7 @@ from __future__ import annotations
 import itertools
 
 import pytest
-from engine_support import MAGAZINE, SWITCH_PRESS, Run, dmts, run, script
+from engine_support import MAGAZINE, SWITCH_PRESS, Run, check_closed, dmts, run, script
 
 from skinnerlab.engine import ListSink, generator, simulate, subject_context
 from skinnerlab.parameters import RandomParameters
@@ -76,40 +76,16 @@ def test_the_box_draws_the_same_trials_whatever_the_subject() -> None:
     assert len(set(_inter_trials(waiting, "switch-press"))) > 1
 
 
-def _check_closed(records: Run, reason: str, steps: int, last_stage: str | None = None) -> None:
-    run_record = records.run
-    assert (run_record.reason, run_record.steps, run_record.t) == (reason, steps, steps - 1)
-    assert [s.t for s in records.steps] == list(range(steps))
-    # Every stage that ran has a StageRecord, in order, the last one closed with the run's reason.
-    ran = [stage for stage, _ in itertools.groupby(s.stage for s in records.steps)]
-    assert [s.stage for s in records.stages] == ran
-    assert records.stages[-1].reason == (last_stage or reason)
-    assert records.stages[-1].t == steps - 1
-    # Every trial that ran has a TrialRecord; one still open at the end is closed on the last step.
-    started = sorted({s.trial for s in records.steps if s.phase is not None})
-    assert [t.trial for t in records.trials] == started
-    last_step = records.steps[-1]
-    if last_step.phase is not None:
-        assert records.trials[-1].trial == last_step.trial
-        assert records.trials[-1].t == steps - 1
-    # The stage record's figures are those of its trials.
-    for stage in records.stages:
-        trials = [t for t in records.trials if t.stage == stage.stage and stage.start <= t.start <= stage.t]
-        assert stage.trials == len(trials)
-        assert stage.correct == sum(t.outcome == "correct" for t in trials)
-        assert stage.omissions == sum(t.outcome == "omission" for t in trials)
-
-
 def test_max_steps_ends_the_run_with_closed_records() -> None:
     records = run(random_dmts(), seed=3, max_steps=777)
-    _check_closed(records, "max_steps", 777)
+    check_closed(records, "max_steps", 777)
 
 
 def test_the_callers_max_steps_replaces_the_protocols_up_or_down() -> None:
     protocol = random_dmts().model_copy(update={"max_steps": 300})
-    _check_closed(run(protocol, seed=3), "max_steps", 300)
-    _check_closed(run(protocol, seed=3, max_steps=1000), "max_steps", 1000)
-    _check_closed(run(protocol, seed=3, max_steps=200), "max_steps", 200)
+    check_closed(run(protocol, seed=3), "max_steps", 300)
+    check_closed(run(protocol, seed=3, max_steps=1000), "max_steps", 1000)
+    check_closed(run(protocol, seed=3, max_steps=200), "max_steps", 200)
 
 
 def test_a_run_cut_mid_trial_and_between_trials() -> None:
@@ -119,7 +95,7 @@ def test_a_run_cut_mid_trial_and_between_trials() -> None:
     between = next(s.t for s in full.steps if s.t > 300 and s.phase is None)
     for cut in (in_trial, between):
         records = run(protocol, seed=3, max_steps=cut + 1)
-        _check_closed(records, "max_steps", cut + 1)
+        check_closed(records, "max_steps", cut + 1)
         assert [s.model_dump() for s in records.steps] == [s.model_dump() for s in full.steps[: cut + 1]]
         closed_before = [t.model_dump() for t in full.trials if t.t <= cut]
         assert [t.model_dump() for t in records.trials][: len(closed_before)] == closed_before
@@ -136,7 +112,7 @@ def test_a_run_cut_on_trial_and_stage_boundaries_has_no_empty_records() -> None:
     stage_end = full.stages[0].t  # switch-press starts on the next step
     for cut, last_stage in ((first_trial_end, None), (stage_end, "trials")):
         records = run(protocol, script(protocol, ["GOTO(dispenser)"], then="repeat"), max_steps=cut + 1)
-        _check_closed(records, "max_steps", cut + 1, last_stage)
+        check_closed(records, "max_steps", cut + 1, last_stage)
         assert records.trials[-1].t == cut
         assert records.trials[-1].outcome == "correct"  # the trial that ended at the cut, not a new one
         for record in [*records.trials, *records.stages]:
@@ -158,7 +134,7 @@ def test_interrupted_run_is_closed() -> None:
     ending = simulate(protocol, sink, subject=_Interrupted(subject_context(protocol.box), generator(0, "subject")))
     records = Run(sink)
     assert (ending.reason, ending.steps) == ("interrupted", 40)
-    _check_closed(records, "interrupted", 40)
+    check_closed(records, "interrupted", 40)
 
 
 def test_completed_run() -> None:
