@@ -79,7 +79,8 @@ class Engine:
     the run, ``engine.done`` is true and ``engine.ending`` says why and how it went. Every record
     goes to ``sink``. ``max_steps`` replaces the protocol's limit, up or down; without it the
     protocol's applies. A subject the engine makes is made again, from the seed, at each reset;
-    one the caller passes is used as it is.
+    one the caller passes is used as it is. ``box``, ``trainer`` and ``subject`` are the run's,
+    from its reset on (the devices and the subject's place; the stage, trial and phase).
 
     Between steps, from outside (a Gymnasium adapter, a live trainer; the engine never waits):
 
@@ -108,7 +109,6 @@ class Engine:
     ) -> None:
         self.protocol = protocol
         self.sink = sink
-        self._write = sink.write
         self.seed = seed
         self.max_steps = max_steps if max_steps is not None else protocol.max_steps  # the caller's request wins
         self.t = 0  # the coming step
@@ -163,8 +163,9 @@ class Engine:
     def step(self, decision: Decision | None = None) -> StepOutcome:
         """Run one step: observe, act (the subject, or ``decision`` given from outside), record, advance.
 
-        Raises :class:`SubjectError` if the action is not available, and ``RuntimeError`` before
-        :meth:`reset` or after the run has ended, as Gymnasium's ``ResetNeeded`` does.
+        Raises :class:`SubjectError` if the action is not available (the step is not taken: it may be
+        taken again with another decision), and ``RuntimeError`` before :meth:`reset` or after the
+        run has ended, as Gymnasium's ``ResetNeeded`` does.
         """
         record = self._step(decision)
         return StepOutcome(record, self._ended, self.ending)
@@ -177,7 +178,6 @@ class Engine:
         observation = self._observation
         if observation is None:
             observation = self._observe()
-        self._observation = None
         glimpse = self._glimpse
         available = glimpse.available
         subject = self.subject
@@ -195,7 +195,8 @@ class Engine:
                 f"step {t}: {chooser} chose {action}, which is not available "
                 f"(available: {', '.join(map(str, available)) or 'none'})"
             )
-        box, trainer, write = self.box, self.trainer, self._write
+        self._observation = None  # taken: a refused decision above leaves the step to be taken again
+        box, trainer, write = self.box, self.trainer, self.sink.write
         situation = box.situation
         situation.action = action
         self._recorded = t  # set first: a Ctrl-C during the write must not close the run before t
@@ -294,7 +295,7 @@ class Engine:
     def _close(self, reason: str) -> RunEnding:
         """Write the closing records (the open trial and stage, the predictors, the RunRecord)."""
         self._closing = True
-        t, trainer, write = self.t, self.trainer, self._write
+        t, trainer, write = self.t, self.trainer, self.sink.write
         # The last step that ran: a Ctrl-C between a step's record and the next step must not make
         # the closing records go back in time.
         last = max(t - 1, self._recorded, 0)

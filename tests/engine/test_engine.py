@@ -190,6 +190,12 @@ def test_an_unavailable_external_action_is_refused() -> None:
         f"step 0: the decision given to Engine.step chose PRESS(switch1), which is not available "
         f"(available: {available})"
     )
+    # The step was not taken: the same observation, another decision.
+    observation = engine.observation
+    assert observation.t == 0
+    outcome = engine.step(Decision(observation.available[0]))
+    assert outcome.record is not None and outcome.record.t == 0
+    assert outcome.record.action == str(observation.available[0])
 
 
 def test_the_observation_before_choosing_is_what_the_step_records() -> None:
