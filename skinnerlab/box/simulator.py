@@ -66,7 +66,7 @@ class BoxSimulator:
         self._moves = {
             predicate: predicate.argument
             for predicate, _ in self._actions
-            if predicate.name == GOTO and predicate.argument in self._places
+            if predicate.name == GOTO and isinstance(predicate.argument, str) and predicate.argument in self._places
         }
         self._reinforcers = [
             _Reinforcer(

@@ -114,7 +114,9 @@ class Trainer:
             progress.free_in -= 1
             if progress.free_in <= 0:
                 assignments.extend(applied(progress.free_effects, situation))
-                progress.free_in = draw_duration(progress.stage.free_reinforcement.every, self.rng, {})  # type: ignore[union-attr]
+                free = progress.stage.free_reinforcement
+                assert free is not None  # free_in is set only for a stage with free reinforcement
+                progress.free_in = draw_duration(free.every, self.rng, {})
         stage = progress.stage
         if stage.steps is not None and progress.steps >= stage.steps and self.progress is progress:
             if self.trial is not None:
@@ -144,8 +146,9 @@ class Trainer:
 
     def _start_trial(self, start: int, situation: Situation, assignments: list[tuple[str, str]]) -> None:
         progress = self.progress
-        assert progress is not None and progress.stage.trial is not None and progress.drawer is not None
+        assert progress is not None and progress.drawer is not None
         stage = progress.stage
+        assert stage.trial is not None
         correction, forced = self._correction(progress)
         bindings = progress.drawer.draw(forced)
         flags = {"correction": correction}
@@ -245,7 +248,9 @@ class Trainer:
         self._stage_effects_from = len(assignments)
         self.stages_completed += 1
         if reason == "regress":
-            target = progress.stage.regress.to  # type: ignore[union-attr]
+            regress = progress.stage.regress
+            assert regress is not None  # a stage regresses only by its own rule
+            target = regress.to
             following = next(i for i, s in enumerate(self.protocol.stages) if s.name == target)
         else:
             following = progress.index + 1

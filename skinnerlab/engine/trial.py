@@ -93,8 +93,8 @@ def compile_trial(
             event = substitute(pattern, bindings)
             for item in value if isinstance(value, list) else [value]:
                 transitions.append(transition(event, item, guard_of(item)))
-        for item in spec.when:
-            transitions.append(transition(None, item, guard_of(item)))
+        for conditional in spec.when:
+            transitions.append(transition(None, conditional, guard_of(conditional)))
         timeout = spec.timeout
         events = tuple(dict.fromkeys(t.event for t in transitions if t.event is not None))
         return CompiledPhase(
@@ -154,9 +154,9 @@ class TrialRun:
         self.steps_in_trial += 1
         phase = self.phase
         counts = self.counts
-        for event in phase.events:
-            if situation.action is event or event in situation.percepts:
-                counts[event] = counts.get(event, 0) + 1
+        for watched in phase.events:
+            if situation.action is watched or watched in situation.percepts:
+                counts[watched] = counts.get(watched, 0) + 1
         fired: CompiledTransition | None = None
         for transition in phase.transitions:
             event = transition.event
