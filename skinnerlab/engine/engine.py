@@ -76,7 +76,8 @@ class Engine:
 
     ``engine.reset()`` starts a run (again, with the same ``seed`` or a new one); each
     ``engine.step()`` runs one step and returns a :class:`StepOutcome`; after the step that ends
-    the run, ``engine.done`` is true and ``engine.ending`` says why and how it went. Every record
+    the run, ``engine.done`` is true and ``engine.ending`` says why and how it went.
+    ``engine.run()`` steps it to the end (what :func:`simulate` does). Every record
     goes to ``sink``. ``max_steps`` replaces the protocol's limit, up or down; without it the
     protocol's applies. A subject the engine makes is made again, from the seed, at each reset;
     one the caller passes is used as it is. ``box``, ``trainer`` and ``subject`` are the run's,
@@ -115,6 +116,7 @@ class Engine:
         self.ending: RunEnding | None = None
         self._given_subject = subject
         self._started = False
+        self._running = False  # between a reset and the run's end
         self._closing = False  # set once the run's closing records are being written
         self._recorded = -1  # the last step whose StepRecord was (being) written
         self._stages: list[StageRecord] = []
@@ -149,6 +151,7 @@ class Engine:
         self.t = 0
         self.ending = None
         self._started = True
+        self._running = True
         self._closing = False
         self._recorded = -1
         self._stages = []
@@ -171,8 +174,8 @@ class Engine:
         return StepOutcome(record, self._ended, self.ending)
 
     def _step(self, decision: Decision | None) -> StepRecord | None:
-        """The step itself: :meth:`step` without its outcome (which :func:`simulate` does not need)."""
-        if self.ending is not None or not self._started:
+        """The step itself: :meth:`step` without its outcome (which :meth:`run` does not need)."""
+        if not self._running:
             raise RuntimeError(self._reset_needed("call Engine.step()"))
         t = self.t
         observation = self._observation
@@ -231,6 +234,25 @@ class Engine:
         self._close_if_over()
         return record
 
+    def run(self) -> RunEnding:
+        """Step the run to its end, as Mesa's ``Model.run_model`` does; a Ctrl-C ends it (:meth:`end`).
+
+        A Ctrl-C that comes while the closing records are being written is not caught: the run
+        is then left unclosed, as it always was.
+        """
+        if not self._started:
+            raise RuntimeError(self._reset_needed("call Engine.run()"))
+        step = self._step  # the step without a StepOutcome each time
+        try:
+            while self._running:
+                step(None)
+        except KeyboardInterrupt:
+            if self._closing:
+                raise
+            self.end()
+        assert self.ending is not None
+        return self.ending
+
     def end(self) -> RunEnding:
         """End the run now, as a Ctrl-C does (reason ``interrupted``): the open trial and stage get
         their records and a RunRecord is written, so the trace is complete. A run already ended
@@ -247,7 +269,7 @@ class Engine:
     def observation(self) -> Observation:
         """What the subject has at the coming step: percepts, available actions, primary reinforcers
         received. The box is observed when this is first read (or by :meth:`step`), once a step."""
-        if self.ending is not None or not self._started:
+        if not self._running:
             raise RuntimeError(self._reset_needed("read Engine.observation"))
         observation = self._observation
         return observation if observation is not None else self._observe()
@@ -260,7 +282,7 @@ class Engine:
         step t is received at t+1, §4.2). A stage's extinction does not withhold it. It must come
         before the coming step is observed (before :attr:`observation` is read).
         """
-        if self.ending is not None or not self._started:
+        if not self._running:
             raise RuntimeError(self._reset_needed("call Engine.set_device()"))
         if self._observation is not None:
             raise RuntimeError(f"step {self.t} is already observed: set devices before reading Engine.observation")
@@ -295,6 +317,7 @@ class Engine:
     def _close(self, reason: str) -> RunEnding:
         """Write the closing records (the open trial and stage, the predictors, the RunRecord)."""
         self._closing = True
+        self._running = False
         t, trainer, write = self.t, self.trainer, self.sink.write
         # The last step that ran: a Ctrl-C between a step's record and the next step must not make
         # the closing records go back in time.
@@ -317,12 +340,9 @@ class Engine:
         """Gymnasium's ``ResetNeeded`` wording, for this engine."""
         if not self._started:
             return f"Cannot {doing} before calling Engine.reset()"
-        assert self.ending is not None
         ending = self.ending
-        return (
-            f"Cannot {doing} after the run has ended ({ending.reason} after {ending.steps} steps) "
-            "before calling Engine.reset()"
-        )
+        how = "" if ending is None else f" ({ending.reason} after {ending.steps} steps)"  # None: its close failed
+        return f"Cannot {doing} after the run has ended{how} before calling Engine.reset()"
 
 
 def simulate(
@@ -341,13 +361,4 @@ def simulate(
     """
     engine = Engine(protocol, sink, seed=seed, subject=subject, max_steps=max_steps)
     engine.reset()
-    step = engine._step  # the step without a StepOutcome each time
-    try:
-        while engine.ending is None:
-            step(None)
-    except KeyboardInterrupt:
-        if engine._closing:  # a Ctrl-C while the closing records are written ends the run unclosed
-            raise
-        engine.end()
-    assert engine.ending is not None
-    return engine.ending
+    return engine.run()

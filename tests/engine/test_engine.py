@@ -74,6 +74,21 @@ def test_stepping_by_hand_gives_the_records_simulate_gives(path: Path, kind: str
     assert outcomes[-1].ending is engine.ending
 
 
+def test_run_steps_on_to_the_end_from_where_the_hand_stopped() -> None:
+    protocol = dmts()
+    sink = ListSink()
+    engine = Engine(protocol, sink, seed=6, max_steps=500)
+    with pytest.raises(RuntimeError, match=r"^Cannot call Engine.run\(\) before calling Engine.reset\(\)$"):
+        engine.run()
+    engine.reset()
+    for _ in range(120):
+        engine.step()
+    ending = engine.run()
+    assert ending is engine.ending and engine.done
+    assert dumps(sink.records) == dumps(run(protocol, seed=6, max_steps=500).records)
+    assert engine.run() is ending  # nothing more to run
+
+
 def test_the_outcome_says_what_ended_at_the_step() -> None:
     protocol = dmts_stage(MAGAZINE)
     engine = Engine(protocol, ListSink(), subject=script(protocol, ["GOTO(dispenser)"], then="repeat"))
