@@ -88,7 +88,9 @@ class Engine:
     - :attr:`observation` is what the subject has at the coming step: its percepts, the actions
       available and the primary reinforcers received (a reward's source);
     - ``step(Decision(action))`` takes that step's action from outside instead of asking the
-      subject (the subject is not asked at that step; ``Decision(None)`` does nothing);
+      subject (the subject is not asked at that step; ``Decision(None)`` does nothing); an engine
+      driven wholly from outside is given a subject that is never asked, so that no learner the
+      protocol names is made or snapshotted;
     - :meth:`set_device` sets a device before the coming step is observed (a trainer's button
       pressed by hand, a toy presented), and :meth:`end` ends the run now (a quit), closing its
       records as a Ctrl-C does. The trainer's own choices (moving to the next stage, a stage left
@@ -257,10 +259,10 @@ class Engine:
         """End the run now, as a Ctrl-C does (reason ``interrupted``): the open trial and stage get
         their records and a RunRecord is written, so the trace is complete. A run already ended
         keeps its ending."""
-        if not self._started:
-            raise RuntimeError(self._reset_needed("call Engine.end()"))
         if self.ending is not None:
             return self.ending
+        if not self._running:  # before a reset, or its closing records failed half-way
+            raise RuntimeError(self._reset_needed("call Engine.end()"))
         return self._close("interrupted")
 
     # -- between steps --------------------------------------------------------------------------
