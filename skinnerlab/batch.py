@@ -27,7 +27,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Literal
 
-from skinnerlab.errors import SkinnerlabError, TraceError
+from skinnerlab.errors import BatchError, BatchInterruptedError, SeedError, SkinnerlabError, TraceError
 from skinnerlab.language.limits import check_integer
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, read_protocol
@@ -65,27 +65,6 @@ SEEDS_FORM = "expected seeds such as 1..20, 3, 1,4,7 or 1..5,9 (ranges A..B incl
 
 MAX_SEEDS = 100_000
 """The most seeds one batch takes (a grid of settings over seeds is a sweep's job)."""
-
-
-class BatchError(SkinnerlabError):
-    """A batch that cannot start: bad seeds, a bad job count, an output directory that is a file."""
-
-
-class BatchInterruptedError(BatchError):
-    """Ctrl-C during a batch; every finished trace is kept, so running it again resumes it."""
-
-    exit_code = 130
-
-    def __init__(self, message: str, result: BatchResult) -> None:
-        super().__init__(message)
-        self.result = result
-
-    def __reduce__(self):  # picklable like the other errors
-        return (type(self), (str(self), self.result))
-
-
-class SeedError(SkinnerlabError):
-    """A seed's run failed; carries only a message, so it crosses process boundaries intact."""
 
 
 @dataclass(frozen=True, slots=True)

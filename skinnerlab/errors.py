@@ -1,22 +1,41 @@
-"""The one error hierarchy of skinnerlab.
+"""The one error hierarchy of skinnerlab: every error it raises on purpose, under :class:`SkinnerlabError`.
 
-Every error a user can cause (a bad predictor, a malformed protocol, a damaged trace, a wrong
-command-line value) is a :class:`SkinnerlabError`. The command line turns it into a message on
-stderr and a non-zero exit code, never a traceback (as ``gymnasium/error.py`` does for its users).
+Every error a user can cause (a bad predictor or expression, a malformed protocol, a subject that
+cannot run, a damaged trace, a wrong command-line value) is a :class:`SkinnerlabError`, named by what
+went wrong, as lark's ``exceptions.py`` and Gymnasium's ``error.py`` do. The command line turns one
+into a message on stderr and its ``exit_code``, never a traceback. A programmer's misuse (a number
+where a text belongs) stays a plain ``TypeError`` or ``ValueError``.
+
+Each class is also importable from the module that raises it (``skinnerlab.batch.BatchError``, ...).
+Every one pickles with its fields, so errors cross a batch's process pool intact.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 from difflib import get_close_matches
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+if TYPE_CHECKING:  # the batch layer imports this module: name its result for the type checker only
+    from skinnerlab.batch import BatchResult
 
 __all__ = [
+    "BatchError",
+    "BatchInterruptedError",
+    "DamagedTraceError",
+    "ExpressionSyntaxError",
+    "MixedProtocolsError",
+    "NotationError",
     "PredictorSyntaxError",
     "Problem",
     "ProtocolError",
+    "ScheduleSyntaxError",
+    "ScriptError",
+    "SeedError",
     "SkinnerlabError",
+    "SubjectError",
     "TraceError",
+    "UnavailableSubjectError",
     "did_you_mean",
 ]
 
@@ -31,11 +50,15 @@ class SkinnerlabError(Exception):
     exit_code: int = 1
 
 
-class PredictorSyntaxError(SkinnerlabError, ValueError):
-    """A predictor (or predicate, term, conjunction) that does not parse.
+# --- texts in skinnerlab's notations ---------------------------------------------------------------
 
-    ``line`` and ``column`` are 1-based and point at the fault; ``message`` says in words what
-    was expected there. ``str()`` gives the position, the message, the text and a caret.
+
+class NotationError(SkinnerlabError, ValueError):
+    """Raised when a text in one of skinnerlab's notations (predictor, expression, schedule) does not parse.
+
+    ``line`` and ``column`` are 1-based and point at the fault (lines end at ``\\n``); ``message``
+    says in words what was expected there. ``str()`` gives the position, the message, the text and
+    a caret. Catch this class for a fault in any notation, a subclass for one notation.
     """
 
     def __init__(self, message: str, text: str, line: int, column: int) -> None:
@@ -50,8 +73,8 @@ class PredictorSyntaxError(SkinnerlabError, ValueError):
 
     def context(self) -> str:
         """The offending line of the text with a caret under the fault (at most ~80 characters of it)."""
-        lines = self.text.splitlines() or [""]
-        source = lines[min(self.line, len(lines)) - 1]
+        lines = self.text.split("\n")  # as the parsers count lines, so the caret is on the fault's line
+        source = lines[max(1, min(self.line, len(lines))) - 1]
         caret = self.column - 1
         if len(source) > _CONTEXT_WIDTH:  # a long line: show the window around the fault
             start = max(0, min(caret - _CONTEXT_WIDTH // 2, len(source) - _CONTEXT_WIDTH))
@@ -60,8 +83,23 @@ class PredictorSyntaxError(SkinnerlabError, ValueError):
             caret += len(head) - start
         return f"  {source}\n  {' ' * caret}^"
 
-    def __reduce__(self):  # keep the exception picklable for worker processes
+    def __reduce__(self) -> tuple[Any, ...]:  # keep the exception picklable for worker processes
         return (type(self), (self.message, self.text, self.line, self.column))
+
+
+class PredictorSyntaxError(NotationError):
+    """Raised when a predictor (or a predicate, term or conjunction) does not parse (``predictor.lark``)."""
+
+
+class ExpressionSyntaxError(NotationError):
+    """Raised when a protocol expression (a condition, effect, duration, value rule or pattern) does not parse."""
+
+
+class ScheduleSyntaxError(NotationError):
+    """Raised when a schedule of reinforcement (``FR 5``, ``VI 30``, ...) does not parse."""
+
+
+# --- protocols ----------------------------------------------------------------------------------
 
 
 class Problem(NamedTuple):
@@ -94,12 +132,62 @@ class ProtocolError(SkinnerlabError):
     def __str__(self) -> str:
         return "\n".join(map(str, self.problems))
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[Any, ...]:
         return (type(self), (self.problems,))
+
+
+# --- subjects and runs --------------------------------------------------------------------------
+
+
+class UnavailableSubjectError(SkinnerlabError):
+    """A subject kind that this version cannot run yet."""
+
+
+class SubjectError(SkinnerlabError):
+    """A subject chose an action that was not available."""
+
+
+class ScriptError(SkinnerlabError):
+    """A scripted action that is not available when its turn comes."""
+
+
+# --- traces -------------------------------------------------------------------------------------
 
 
 class TraceError(SkinnerlabError):
     """A trace file that cannot be read: not an MCAP file, not a skinnerlab trace, or damaged."""
+
+
+class DamagedTraceError(TraceError):
+    """Damage the lazy reader met after opening the file: read it with the tolerant reader instead."""
+
+
+class MixedProtocolsError(TraceError):
+    """The traces to summarize are of more than one protocol, and none was chosen."""
+
+
+# --- batches ------------------------------------------------------------------------------------
+
+
+class BatchError(SkinnerlabError):
+    """A batch that cannot start: bad seeds, a bad job count, an output directory that is a file."""
+
+
+class BatchInterruptedError(BatchError):
+    """Ctrl-C during a batch; every finished trace is kept, so running it again resumes it."""
+
+    exit_code = 130
+
+    def __init__(self, message: str, result: BatchResult) -> None:
+        super().__init__(message)
+        self.result = result
+
+    def __reduce__(self) -> tuple[Any, ...]:  # picklable like the other errors
+        return (type(self), (str(self), self.result))
+
+
+class SeedError(SkinnerlabError):
+    """A seed's run failed; carries only a message, so it crosses process boundaries intact."""
 
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str:

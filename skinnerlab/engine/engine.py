@@ -15,16 +15,12 @@ from dataclasses import dataclass, field
 from skinnerlab.box.simulator import BoxSimulator
 from skinnerlab.engine.sink import RecordSink
 from skinnerlab.engine.trainer import Trainer
-from skinnerlab.errors import SkinnerlabError
+from skinnerlab.errors import SubjectError
 from skinnerlab.protocol.model import Box, Protocol
 from skinnerlab.records import RunRecord, StageRecord, StepRecord
 from skinnerlab.subjects import Observation, Subject, SubjectContext, create_subject
 
 __all__ = ["RunEnding", "SubjectError", "generator", "simulate", "subject_context"]
-
-
-class SubjectError(SkinnerlabError):
-    """A subject chose an action that was not available."""
 
 
 def generator(seed: int, stream: str) -> random.Random:

@@ -1,7 +1,9 @@
-"""Parsing protocol expressions (grammar ``expression.lark``): conditions, effects, durations.
+"""The expression notation of protocols (grammar ``expression.lark``): conditions, effects, durations.
 
-Like the predictor parser, this one is LALR and transforms straight to values; its errors are
-:class:`~skinnerlab.errors.PredictorSyntaxError` worded for people, located at the fault.
+Only what is particular to expressions is here: the transformer that builds the values of
+:mod:`skinnerlab.language.expression`, and the words for lark's terminals. The machinery (the
+cached LALR parser, the limits, locating and wording errors) is :mod:`.parsing`'s; every parse
+error is an :class:`~skinnerlab.errors.ExpressionSyntaxError` worded for people, located at the fault.
 
 The same limits of :mod:`.limits` apply, checked before Lark sees the text: at most
 ``MAX_TEXT_LENGTH`` (10,000) characters, ``MAX_NESTING`` (64) levels of brackets and ``not``;
@@ -11,13 +13,9 @@ whole numbers up to ``MAX_INTEGER`` (2**63 - 1); ``geometric(p)`` needs
 
 from __future__ import annotations
 
-from functools import cache
-from typing import Any
+from lark import Token, Transformer, v_args
 
-from lark import Lark, Token, Transformer, v_args
-from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
-
-from skinnerlab.errors import PredictorSyntaxError
+from skinnerlab.errors import ExpressionSyntaxError
 from skinnerlab.language.expression import (
     MIN_GEOMETRIC_P,
     AllOf,
@@ -43,17 +41,18 @@ from skinnerlab.language.expression import (
     VariableDuration,
     geometric_range_message,
 )
-from skinnerlab.language.limits import check_integer, check_text, shown_number
+from skinnerlab.language.limits import check_integer, shown_number
+from skinnerlab.language.parsing import Grammar, TextFaultError, Unexpected
 from skinnerlab.language.predicate import Predicate
-from skinnerlab.resources import grammar_path
 
-__all__ = ["parse_condition", "parse_duration", "parse_effect", "parse_generator", "parse_pattern"]
-
-
-class _TextFaultError(Exception):
-    def __init__(self, message: str, token: Token) -> None:
-        super().__init__(message)
-        self.message, self.line, self.column = message, token.line, token.column
+__all__ = [
+    "EXPRESSION_GRAMMAR",
+    "parse_condition",
+    "parse_duration",
+    "parse_effect",
+    "parse_generator",
+    "parse_pattern",
+]
 
 
 @v_args(inline=True)
@@ -111,13 +110,13 @@ class _ToValues(Transformer):
     def uniform(self, _keyword: Token, low: Token, high: Token) -> Uniform:
         low_steps, high_steps = _steps(low, "uniform()'s low end"), _steps(high, "uniform()'s high end")
         if low_steps > high_steps:
-            raise _TextFaultError(f"uniform({low}, {high}): the low end is above the high end", low)
+            raise TextFaultError.at(low, f"uniform({low}, {high}): the low end is above the high end")
         return Uniform(low_steps, high_steps)
 
     def geometric(self, _keyword: Token, p: Token) -> Geometric:
         value = float(p.value)  # a float of any length converts in linear time; 1e400 is inf
         if not MIN_GEOMETRIC_P <= value <= 1.0:
-            raise _TextFaultError(geometric_range_message(shown_number(p.value)), p)
+            raise TextFaultError.at(p, geometric_range_message(shown_number(p.value)))
         return Geometric(value)
 
     def variable_duration(self, token: Token) -> VariableDuration:
@@ -130,7 +129,7 @@ class _ToValues(Transformer):
         seen: set[str] = set()
         for token in tokens:
             if token.value in seen:
-                raise _TextFaultError(f"value '{token.value}' is listed twice", token)
+                raise TextFaultError.at(token, f"value '{token.value}' is listed twice")
             seen.add(token.value)
         return tuple(token.value for token in tokens)
 
@@ -152,24 +151,11 @@ def _steps(token: Token, what: str) -> int:
     try:
         return check_integer(token.value, what)
     except ValueError as error:
-        raise _TextFaultError(str(error), token) from None
+        raise TextFaultError.at(token, str(error)) from None
 
 
-_START = ("condition", "effect", "duration", "generator", "pattern")
 #: Words that nest what follows them, counted by the limit on nesting: ``not not $x`` is two deep.
 _NESTING_KEYWORDS = frozenset({"not"})
-
-
-@cache
-def _parser() -> Lark:
-    return Lark(
-        grammar_path("expression.lark").read_text(encoding="utf-8"),
-        parser="lalr",
-        lexer="contextual",
-        start=list(_START),
-        transformer=_ToValues(),
-        maybe_placeholders=True,
-    )
 
 
 _WORDS = {
@@ -219,94 +205,49 @@ _AFTER = {
 }
 
 
-def _expected(words: set[str]) -> str:
-    order = list(_WORDS)
-    ranked = sorted(words, key=lambda name: order.index(name) if name in order else len(order))
-    phrases = [_WORDS.get(name, name) for name in ranked]
-    if not phrases:
-        return "nothing more here"
-    return phrases[0] if len(phrases) == 1 else ", ".join(phrases[:-1]) + " or " + phrases[-1]
+def _message(grammar: Grammar, fault: Unexpected) -> str:
+    """A fault after the first token: what was expected, and after which operator if one came just before."""
+    previous, expected, found = fault.tokens[-1].type, fault.expected, fault.found
+    if "ALWAYS" in expected and previous in _AFTER:
+        return f"expected a condition {_AFTER[previous]}, found {found}"
+    if previous in _AFTER:
+        return f"expected {grammar.listed(expected)} {_AFTER[previous]}, found {found}"
+    return grammar.listing(fault)
 
 
-def _accepted_after(prefix: str, start: str) -> set[str]:
-    """What the parser would accept after ``prefix`` (lark's own sets are empty after a reduction)."""
-    try:
-        interactive = _parser().parse_interactive(prefix, start=start)
-        interactive.exhaust_lexer()
-        return set(interactive.accepts())
-    except (UnexpectedInput, _TextFaultError):
-        return set()
-
-
-def _last_token_type(prefix: str) -> str | None:
-    """The type of the last token in ``prefix`` (None if there is none or it does not lex)."""
-    last = None
-    try:
-        for token in _parser().lex(prefix):
-            last = token.type
-    except UnexpectedCharacters:
-        pass
-    return last
-
-
-def _reword(error: UnexpectedInput, text: str, start: str) -> PredictorSyntaxError:
-    if isinstance(error, UnexpectedToken):
-        expected = set(error.accepts or error.expected)
-        found = "the end of the text" if error.token.type == "$END" else f"'{error.token.value}'"
-        position = len(text) if error.token.type == "$END" else error.token.start_pos
-        expected = expected or _accepted_after(text[:position], start)
-    else:
-        found = f"the character '{error.char}'"
-        position = error.pos_in_stream
-        expected = _accepted_after(text[:position], start)
-    previous = _last_token_type(text[:position])
-    if previous is None:
-        message = f"expected {_WHAT[start]}, found {found}"
-    elif "ALWAYS" in expected and previous in _AFTER:
-        message = f"expected a condition {_AFTER[previous]}, found {found}"
-    elif previous in _AFTER:
-        message = f"expected {_expected(expected)} {_AFTER[previous]}, found {found}"
-    else:
-        message = f"expected {_expected(expected)}, found {found}"
-    lines = text[:position].split("\n")
-    line, column = len(lines), len(lines[-1]) + 1
-    if found.startswith("the end"):
-        line, column = text.count("\n") + 1, len(text.split("\n")[-1]) + 1
-    return PredictorSyntaxError(message, text, line, column)
-
-
-def _parse(text: str, start: str) -> Any:
-    if not isinstance(text, str):
-        raise PredictorSyntaxError(f"expected {_WHAT[start]} as text, found {type(text).__name__}", "", 1, 1)
-    check_text(text, f"the {start}", keywords=_NESTING_KEYWORDS)
-    try:
-        return _parser().parse(text, start=start)
-    except _TextFaultError as fault:
-        raise PredictorSyntaxError(fault.message, text, fault.line, fault.column) from None
-    except UnexpectedInput as error:
-        raise _reword(error, text, start) from None
+EXPRESSION_GRAMMAR = Grammar(
+    "expression.lark",
+    starts=_WHAT,
+    transformer=_ToValues,
+    words=_WORDS,
+    error=ExpressionSyntaxError,
+    lexer="contextual",
+    nesting_keywords=_NESTING_KEYWORDS,
+    message=_message,
+)
+"""The expressions of a protocol: conditions, effects, durations, value rules and predicate patterns."""
 
 
 def parse_condition(text: str) -> Condition:
     """Parse a condition: ``AT(sw1-loc) & switch1 = extended``, ``not $correction``, ``always``."""
-    return _parse(text, "condition")
+    return EXPRESSION_GRAMMAR.parse(text, "condition")
 
 
 def parse_effect(text: str) -> Assign:
     """Parse an effect: ``light := on``, ``$other := extended unless $correction``."""
-    return _parse(text, "effect")
+    return EXPRESSION_GRAMMAR.parse(text, "effect")
 
 
 def parse_duration(text: str) -> Duration:
     """Parse a duration in steps: ``6``, ``uniform(9, 15)``, ``geometric(0.2)``, ``$delay``."""
-    return _parse(text, "duration")
+    return EXPRESSION_GRAMMAR.parse(text, "duration")
 
 
 def parse_generator(text: str) -> Generator:
     """Parse a trial variable's rule: ``alternate(switch1, switch2)``, ``other($sample)``, ..."""
-    return _parse(text, "generator")
+    return EXPRESSION_GRAMMAR.parse(text, "generator")
 
 
 def parse_pattern(text: str) -> Predicate:
     """Parse a predicate pattern: ``PRESS($sample)``, ``GOTO(*)``, ``SEE(light)``."""
-    return _parse(text, "pattern")
+    return EXPRESSION_GRAMMAR.parse(text, "pattern")

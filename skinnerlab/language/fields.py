@@ -1,9 +1,11 @@
 """Pydantic field types for the language's values, so models hold parsed values, not strings.
 
 Each type accepts the text form (as written in a YAML protocol), parses it, serialises back to the
-canonical text and appears in the JSON Schema as a string. A parse error becomes a pydantic error
-of type ``predictor_syntax`` whose context carries the ``line`` and ``column`` *inside the text*,
-so the protocol loader can point at the fault within the YAML scalar.
+canonical text and appears in the JSON Schema as a string. A parse error (a
+:class:`~skinnerlab.errors.NotationError`, of whichever notation) becomes a pydantic error of type
+``predictor_syntax`` (kept for every notation: it names the error type, not the notation) whose
+context carries the ``line`` and ``column`` *inside the text*, so the protocol loader can point at
+the fault within the YAML scalar.
 
 :data:`Count` and :data:`NonNegativeCount` are the whole numbers a protocol or a subject's
 parameters hold (steps, trials, windows, seeds), bounded by the language's ``MAX_INTEGER``
@@ -19,7 +21,7 @@ from typing import Annotated, Any
 from pydantic import Field, PlainSerializer, PlainValidator, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
-from skinnerlab.errors import PredictorSyntaxError
+from skinnerlab.errors import NotationError
 from skinnerlab.language.expression import Assign, Condition, Duration, Generator
 from skinnerlab.language.expression_grammar import (
     parse_condition,
@@ -65,13 +67,13 @@ def _remembered(parse: Callable[[str], Any]) -> Callable[[str], Any]:
     def outcome(text: str) -> tuple[bool, Any]:
         try:
             return True, parse(text)
-        except PredictorSyntaxError as error:
+        except NotationError as error:
             return False, error
 
     def remembered(text: str) -> Any:
         parsed, value = outcome(text)
         if not parsed:  # a fresh error each time: re-raising one object would grow its traceback
-            raise PredictorSyntaxError(value.message, value.text, value.line, value.column)
+            raise type(value)(value.message, value.text, value.line, value.column)
         return value
 
     return remembered
@@ -93,7 +95,7 @@ def _parsed_by(parse: Callable[[str], Any], what: str, numbers: bool = False) ->
             )
         try:
             return parse(value)
-        except PredictorSyntaxError as error:
+        except NotationError as error:
             raise PydanticCustomError(
                 SYNTAX_ERROR_TYPE,
                 "{message}",

@@ -1,9 +1,10 @@
 """The documented limits of the predictor and expression languages, checked before any parsing.
 
 Hostile text must cost time and memory linear in its length, bounded by these limits, and fail
-with a located :class:`~skinnerlab.errors.PredictorSyntaxError`, never a ``MemoryError`` or a
-``RecursionError``. So both parsers (``grammar.py`` and ``expression_grammar.py``) first run
-:func:`check_text`, one cheap scan of the text, and only then hand it to Lark. No protocol or
+with a located :class:`~skinnerlab.errors.NotationError` (the notation's own: a
+``PredictorSyntaxError`` for a predictor), never a ``MemoryError`` or a ``RecursionError``. So the
+parsing machinery (:mod:`.parsing`) first runs :func:`check_text`, one cheap scan of the text, and
+only then hands it to Lark. No protocol or
 predictor of the paper comes near any limit: the longest expression in ``protocols/`` has a few
 dozen characters, and the deepest nesting is ``CAN(PRESS(bar))``, depth 2.
 
@@ -15,8 +16,10 @@ Whole numbers (a predictor's identifier, a duration in steps) are bounded as wel
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
 
-from skinnerlab.errors import PredictorSyntaxError
+if TYPE_CHECKING:
+    from skinnerlab.errors import NotationError
 
 __all__ = [
     "MAX_INTEGER",
@@ -51,23 +54,18 @@ def position(text: str, offset: int) -> tuple[int, int]:
     return line, offset - text.rfind("\n", 0, offset)
 
 
-def _fault(message: str, text: str, offset: int) -> PredictorSyntaxError:
-    line, column = position(text, offset)
-    return PredictorSyntaxError(message, text, line, column)
-
-
-def check_text(text: str, what: str, *, keywords: frozenset[str] = frozenset()) -> None:
-    """Refuse ``text`` (a ``what``, for the message) if it is too long or nested too deep.
+def check_text(text: str, what: str, *, keywords: frozenset[str] = frozenset(), error: type[NotationError]) -> None:
+    """Refuse ``text`` (a ``what``, for the message) with ``error`` if it is too long or nested too deep.
 
     Nesting counts open brackets and, for each word in ``keywords`` (``not``), one more level
     until the operand it applies to ends: at ``&``, ``|`` or the bracket that encloses it. The
     scan is linear and stops at the first fault, which it locates at its line and column.
     """
     if len(text) > MAX_TEXT_LENGTH:
-        raise _fault(
+        raise error(
             f"{what} is {len(text):,} characters long; at most {MAX_TEXT_LENGTH:,} are allowed",
             text,
-            MAX_TEXT_LENGTH,
+            *position(text, MAX_TEXT_LENGTH),
         )
     # One frame per open bracket: the depth at which it opened and the keywords counted inside it.
     depth, keywords_here = 0, 0
@@ -92,11 +90,11 @@ def check_text(text: str, what: str, *, keywords: frozenset[str] = frozenset()) 
         else:
             continue
         if level > MAX_NESTING:
-            raise _fault(
+            raise error(
                 f"{what} is nested more than {MAX_NESTING} deep here ('{token}'); at most {MAX_NESTING} levels "
                 "of brackets" + (" and 'not'" if keywords else "") + " are allowed",
                 text,
-                match.start(),
+                *position(text, match.start()),
             )
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import random
 
-from skinnerlab.errors import SkinnerlabError, did_you_mean
+from skinnerlab.errors import UnavailableSubjectError, did_you_mean
 from skinnerlab.parameters import (
     PredictorsParameters,
     RandomParameters,
@@ -33,10 +33,6 @@ __all__ = [
 
 #: Every subject kind a protocol or ``--subject`` may name (some arrive in later versions).
 SUBJECT_KINDS = ("skinnerbot", "random", "script", "predictors")
-
-
-class UnavailableSubjectError(SkinnerlabError):
-    """A subject kind that this version cannot run yet."""
 
 
 def create_subject(parameters: SubjectParameters, context: SubjectContext, rng: random.Random) -> Subject:

@@ -5,16 +5,12 @@ from __future__ import annotations
 import random
 from collections.abc import Sequence
 
-from skinnerlab.errors import SkinnerlabError
+from skinnerlab.errors import ScriptError
 from skinnerlab.language.grammar import parse_predicate
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
 
 __all__ = ["ScriptError", "ScriptSubject"]
-
-
-class ScriptError(SkinnerlabError):
-    """A scripted action that is not available when its turn comes."""
 
 
 class ScriptSubject(Subject):

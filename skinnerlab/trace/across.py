@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.errors import MixedProtocolsError, SkinnerlabError, TraceError, did_you_mean
 from skinnerlab.trace.indexed import with_trace
 from skinnerlab.trace.reader import file_kind
 from skinnerlab.trace.tables import LAST_TRIALS, accuracy, last_trials_of_stage, summary
@@ -44,10 +44,6 @@ Number = int | float
 T = TypeVar("T")
 UNKNOWN_PROTOCOL = "?"
 """How a trace without a protocol name in its ``run`` metadata is counted and listed."""
-
-
-class MixedProtocolsError(TraceError):
-    """The traces to summarize are of more than one protocol, and none was chosen."""
 
 
 def not_a_file(path: Path) -> str | None:

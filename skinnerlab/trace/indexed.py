@@ -35,7 +35,7 @@ from mcap.records import (
     Statistics,
 )
 
-from skinnerlab.errors import TraceError
+from skinnerlab.errors import DamagedTraceError, TraceError
 from skinnerlab.records import (
     PredictorRecord,
     Record,
@@ -90,10 +90,6 @@ _MAX_HEADER_BYTES = 1024 * 1024
 """The largest header record believed: a header holds two short strings."""
 
 T = TypeVar("T")
-
-
-class DamagedTraceError(TraceError):
-    """Damage the lazy reader met after opening the file: read it with the tolerant reader instead."""
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""The languages' documented limits: hostile text fails fast with a located PredictorSyntaxError.
+"""The languages' documented limits: hostile text fails fast with a located syntax error of its notation.
 
 Issue 10, items 6, 9 and 10: deep nesting used memory quadratic in the depth (and a MemoryError on
 a megabyte), 900 'not's a RecursionError, and a 5,000-digit identifier a plain ValueError.
@@ -14,7 +14,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from skinnerlab.errors import PredictorSyntaxError
+from skinnerlab.errors import ExpressionSyntaxError, NotationError, PredictorSyntaxError
 from skinnerlab.language import Conjunction, Predicate, Predictor, Term, parse_predicate, parse_predictor
 from skinnerlab.language.expression import MIN_GEOMETRIC_P, AllOf, Fixed, Flag, Geometric, Not, Uniform, substitute
 from skinnerlab.language.expression_grammar import (
@@ -39,14 +39,19 @@ PARSERS: list[Callable[[str], Any]] = [
     parse_pattern,
 ]
 EXPRESSION_PARSERS = PARSERS[4:]
+#: The error each parser raises: its own notation's.
+SYNTAX_ERROR: dict[Callable[[str], Any], type[NotationError]] = {
+    **dict.fromkeys(PARSERS[:4], PredictorSyntaxError),
+    **dict.fromkeys(EXPRESSION_PARSERS, ExpressionSyntaxError),
+}
 
 
 def nested(depth: int, inner: str = "bar") -> str:
     return "CAN(" * depth + inner + ")" * depth
 
 
-def raised(parse: Callable[[str], Any], text: str) -> PredictorSyntaxError:
-    with pytest.raises(PredictorSyntaxError) as caught:
+def raised(parse: Callable[[str], Any], text: str) -> NotationError:
+    with pytest.raises(SYNTAX_ERROR[parse]) as caught:
         parse(text)
     return caught.value
 
@@ -229,7 +234,7 @@ def test_durations_built_in_python_are_held_to_the_same_limits(build: Callable[[
         build()
 
 
-# --- the property: any text within the limits parses or raises PredictorSyntaxError -------------
+# --- the property: any text within the limits parses or raises its notation's syntax error ------
 
 ALPHABET = "CANPRESbar$x_-01239 ().,:&|<-←[]#*=!ntoifuslegm\n\t\r\x0c\u2028é٣²"
 fragments = st.sampled_from(
@@ -248,7 +253,7 @@ texts = st.one_of(
 def test_any_text_parses_or_raises_a_located_syntax_error(text: str, parse: Callable[[str], Any]) -> None:
     try:
         parse(text)
-    except PredictorSyntaxError as error:
+    except SYNTAX_ERROR[parse] as error:
         assert 1 <= error.line <= len((text + "x").splitlines())  # lines as str.splitlines counts them, \r too
         assert error.column >= 1
         assert error.context()  # the caret can always be drawn
