@@ -3,8 +3,10 @@
 Implements the skinnerbot of Touretzky & Saksida, "Operant Conditioning in Skinnerbots"
 (Adaptive Behavior 5(3/4), 1997), with Skinner boxes and staged protocols written as YAML.
 
-The names below are imported on first use (a module ``__getattr__``), so ``import skinnerlab``
-and ``skinnerlab.__version__`` cost nothing and the command line starts fast.
+The front door: ``from skinnerlab import run_protocol, read_trace, summary`` (see ``__all__``,
+grouped as running, protocols, traces, the predictor language and errors). Each name is imported
+from its module on first use (a module ``__getattr__``), so ``import skinnerlab`` and
+``skinnerlab.__version__`` cost nothing and the command line starts fast.
 """
 
 from __future__ import annotations
@@ -14,11 +16,12 @@ from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-#: Where each public name lives; ``from skinnerlab import parse_predictor`` imports it from there.
-_LAZY = {
-    "PredictorSyntaxError": "skinnerlab.errors",
-    "SkinnerlabError": "skinnerlab.errors",
-    **dict.fromkeys(
+#: Where each public name lives, by group; ``from skinnerlab import run_protocol`` imports it from there.
+_GROUPS: dict[str, dict[str, str]] = {
+    "running": {"run_protocol": "skinnerlab.run", "simulate": "skinnerlab.engine"},
+    "protocols": {"load_protocol": "skinnerlab.protocol", "LoadedProtocol": "skinnerlab.protocol"},
+    "traces": dict.fromkeys(("read_trace", "open_trace", "summary"), "skinnerlab.trace"),
+    "language": dict.fromkeys(
         (
             "Conjunction",
             "Predicate",
@@ -32,25 +35,61 @@ _LAZY = {
         ),
         "skinnerlab.language",
     ),
+    "errors": dict.fromkeys(
+        (
+            "SkinnerlabError",
+            "NotationError",
+            "PredictorSyntaxError",
+            "ExpressionSyntaxError",
+            "ProtocolError",
+            "TraceError",
+        ),
+        "skinnerlab.errors",
+    ),
 }
+_LAZY = {name: module for group in _GROUPS.values() for name, module in group.items()}
 
-__all__ = [
+__all__ = [  # noqa: RUF022 -- grouped as in _GROUPS, not sorted
+    "__version__",
+    # running
+    "run_protocol",
+    "simulate",
+    # protocols
+    "LoadedProtocol",
+    "load_protocol",
+    # traces
+    "open_trace",
+    "read_trace",
+    "summary",
+    # the predictor language: values and parsers
     "Conjunction",
     "Predicate",
     "Predictor",
-    "PredictorSyntaxError",
-    "SkinnerlabError",
     "TemporalTag",
     "Term",
-    "__version__",
     "parse_conjunction",
     "parse_predicate",
     "parse_predictor",
     "parse_term",
+    # errors
+    "ExpressionSyntaxError",
+    "NotationError",
+    "PredictorSyntaxError",
+    "ProtocolError",
+    "SkinnerlabError",
+    "TraceError",
 ]
 
 if TYPE_CHECKING:
-    from skinnerlab.errors import PredictorSyntaxError, SkinnerlabError
+    from skinnerlab.engine import simulate
+    from skinnerlab.errors import (
+        ExpressionSyntaxError,
+        NotationError,
+        PredictorSyntaxError,
+        ProtocolError,
+        SkinnerlabError,
+        TraceError,
+    )
     from skinnerlab.language import (
         Conjunction,
         Predicate,
@@ -62,6 +101,9 @@ if TYPE_CHECKING:
         parse_predictor,
         parse_term,
     )
+    from skinnerlab.protocol import LoadedProtocol, load_protocol
+    from skinnerlab.run import run_protocol
+    from skinnerlab.trace import open_trace, read_trace, summary
 
 
 def __getattr__(name: str) -> Any:
