@@ -25,6 +25,7 @@ class Conjunction(frozenset):
     __slots__ = ("_text", "terms")
 
     terms: tuple[Term, ...]
+    _text: str
 
     def __new__(cls, terms: Iterable[Term] = ()) -> Conjunction:
         ordered = tuple(terms)
@@ -34,8 +35,10 @@ class Conjunction(frozenset):
         self = super().__new__(cls, ordered)
         if len(self) != len(ordered):
             seen: set[Term] = set()
-            twice = next(t for t in ordered if t in seen or seen.add(t))
-            raise ValueError(f"term '{twice}' appears twice in the conjunction")
+            for twice in ordered:
+                if twice in seen:
+                    raise ValueError(f"term '{twice}' appears twice in the conjunction")
+                seen.add(twice)
         object.__setattr__(self, "terms", ordered)
         object.__setattr__(self, "_text", " & ".join(map(str, ordered)))
         return self

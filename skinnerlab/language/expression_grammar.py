@@ -13,6 +13,8 @@ whole numbers up to ``MAX_INTEGER`` (2**63 - 1); ``geometric(p)`` needs
 
 from __future__ import annotations
 
+from typing import Any
+
 from lark import Token, Transformer, v_args
 
 from skinnerlab.errors import ExpressionSyntaxError
@@ -56,7 +58,7 @@ __all__ = [
 
 
 @v_args(inline=True)
-class _ToValues(Transformer):
+class _ToValues(Transformer[Token, Any]):
     """Builds expression values; each callback is one grammar rule or alias."""
 
     def condition(self, *operands: Condition) -> Condition:
@@ -92,7 +94,7 @@ class _ToValues(Transformer):
     def pattern(self, name: Token, argument: Token | Predicate) -> Predicate:
         return Predicate(name.value, argument if isinstance(argument, Predicate) else argument.value)
 
-    def effect(self, device: Reference, state: Reference, guard) -> Assign:
+    def effect(self, device: Reference, state: Reference, guard: tuple[Condition, bool] | None) -> Assign:
         if guard is None:
             return Assign(device, state)
         condition, unless = guard

@@ -13,6 +13,8 @@ time and memory. A predictor's identifier is a whole number up to ``MAX_INTEGER`
 
 from __future__ import annotations
 
+from typing import Any
+
 from lark import Token, Transformer, v_args
 
 from skinnerlab.errors import PredictorSyntaxError, did_you_mean
@@ -27,15 +29,22 @@ __all__ = ["PREDICTOR_GRAMMAR", "parse_conjunction", "parse_predicate", "parse_p
 
 _TAGS = {tag.value: tag for tag in TemporalTag}
 
+_Located = tuple[Predicate, int]
+"""A predicate (or term) with the offset it starts at, for a fault found later (a term repeated)."""
+_Tagged = tuple[TemporalTag, int]
+"""A temporal tag with the offset of its name."""
+
 
 @v_args(inline=True)
-class _ToValues(Transformer):
+class _ToValues(Transformer[Token, Any]):
     """Builds values from the grammar's rules; positions travel as ``(value, offset)``."""
 
-    def predictor(self, identifier, consequent, conjunction, rate) -> Predictor:
+    def predictor(
+        self, identifier: int | None, consequent: Predicate, conjunction: Conjunction, rate: float | None
+    ) -> Predictor:
         return Predictor(consequent, conjunction, rate, identifier)
 
-    def identifier(self, _hash, number: Token) -> int:
+    def identifier(self, _hash: Token | None, number: Token) -> int:
         text = number.value
         if not text.isdigit():
             raise TextFaultError.at(number, f"a predictor's identifier is a whole number, not '{text}'")
@@ -44,7 +53,7 @@ class _ToValues(Transformer):
         except ValueError as error:
             raise TextFaultError.at(number, str(error)) from None
 
-    def consequent(self, located, tag) -> Predicate:
+    def consequent(self, located: _Located, tag: _Tagged | None) -> Predicate:
         predicate, _offset = located
         if tag is not None:
             raise TextFaultError(
@@ -54,7 +63,7 @@ class _ToValues(Transformer):
             )
         return predicate
 
-    def conjunction(self, *located_terms) -> Conjunction:
+    def conjunction(self, *located_terms: tuple[Term, int]) -> Conjunction:
         seen: set[Term] = set()
         for term, offset in located_terms:
             if term in seen:
@@ -62,11 +71,11 @@ class _ToValues(Transformer):
             seen.add(term)
         return Conjunction(term for term, _offset in located_terms)
 
-    def term(self, located, tag) -> tuple[Term, int]:
+    def term(self, located: _Located, tag: _Tagged | None) -> tuple[Term, int]:
         predicate, offset = located
         return Term(predicate, TemporalTag.NOW if tag is None else tag[0]), offset
 
-    def tag(self, name: Token) -> tuple[TemporalTag, int]:
+    def tag(self, name: Token) -> _Tagged:
         """The tag and the offset of its name; a fault in it is at its ':' (``TextFaultError.back_to``)."""
         tag = _TAGS.get(name.value)
         if tag is None:
@@ -79,7 +88,7 @@ class _ToValues(Transformer):
             )
         return tag, name.start_pos or 0
 
-    def predicate(self, name: Token, argument) -> tuple[Predicate, int]:
+    def predicate(self, name: Token, argument: _Located | Token) -> _Located:
         value = argument[0] if isinstance(argument, tuple) else argument.value
         return Predicate(name.value, value), name.start_pos or 0
 

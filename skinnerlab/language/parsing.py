@@ -73,7 +73,7 @@ class Grammar:
         file: str,
         *,
         starts: Mapping[str, str],
-        transformer: Callable[[], Transformer],
+        transformer: Callable[[], Transformer[Token, Any]],
         words: Mapping[str, str],
         error: type[NotationError],
         lexer: str = "basic",
