@@ -1,7 +1,10 @@
 """The predictor language: predicates, terms, conjunctions and predictors, with parse and print.
 
 Values are immutable and hashable; ``str(x)`` prints the canonical form, which parses back to an
-equal value.
+equal value. A text that does not parse raises :class:`~skinnerlab.errors.PredictorSyntaxError`.
+Protocol expressions have their own parsers (:mod:`.expression_grammar`, raising
+:class:`~skinnerlab.errors.ExpressionSyntaxError`, imported only where needed); both notations,
+and the schedules to come, are parsed by the one machinery of :mod:`.parsing`.
 """
 
 from skinnerlab.language.conjunction import Conjunction

@@ -4,9 +4,9 @@ Hostile text must cost time and memory linear in its length, bounded by these li
 with a located :class:`~skinnerlab.errors.NotationError` (the notation's own: a
 ``PredictorSyntaxError`` for a predictor), never a ``MemoryError`` or a ``RecursionError``. So the
 parsing machinery (:mod:`.parsing`) first runs :func:`check_text`, one cheap scan of the text, and
-only then hands it to Lark. No protocol or
-predictor of the paper comes near any limit: the longest expression in ``protocols/`` has a few
-dozen characters, and the deepest nesting is ``CAN(PRESS(bar))``, depth 2.
+only then hands it to Lark. No protocol or predictor of the paper comes near any limit: the
+longest expression in ``protocols/`` has a few dozen characters, and the deepest nesting is
+``CAN(PRESS(bar))``, depth 2.
 
 Whole numbers (a predictor's identifier, a duration in steps) are bounded as well, by
 :data:`MAX_INTEGER`: Python refuses to convert more than 4,300 digits, and a trace's readers
