@@ -18,16 +18,12 @@ from typing import NamedTuple
 from skinnerlab.box.simulator import BoxSimulator, Glimpse
 from skinnerlab.engine.sink import RecordSink
 from skinnerlab.engine.trainer import Trainer
-from skinnerlab.errors import SkinnerlabError, did_you_mean
+from skinnerlab.errors import SubjectError, did_you_mean
 from skinnerlab.protocol.model import Box, Protocol
 from skinnerlab.records import Record, RunRecord, StageRecord, StepRecord
 from skinnerlab.subjects import Decision, Observation, Subject, SubjectContext, create_subject
 
 __all__ = ["Engine", "RunEnding", "StepOutcome", "SubjectError", "generator", "simulate", "subject_context"]
-
-
-class SubjectError(SkinnerlabError):
-    """A subject chose an action that was not available."""
 
 
 def generator(seed: int, stream: str) -> random.Random:
