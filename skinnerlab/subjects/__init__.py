@@ -14,13 +14,14 @@ from skinnerlab.parameters import (
 )
 from skinnerlab.subjects.random import RandomSubject
 from skinnerlab.subjects.script import ScriptError, ScriptSubject
-from skinnerlab.subjects.skinnerbot import Skinnerbot, levels_from_text
+from skinnerlab.subjects.skinnerbot import PredictorsSubject, Skinnerbot
 from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
 
 __all__ = [
     "SUBJECT_KINDS",
     "Decision",
     "Observation",
+    "PredictorsSubject",
     "RandomSubject",
     "ScriptError",
     "ScriptSubject",
@@ -48,8 +49,6 @@ def create_subject(parameters: SubjectParameters, context: SubjectContext, rng: 
     if isinstance(parameters, SkinnerbotParameters):
         return Skinnerbot(context, rng, parameters)
     if isinstance(parameters, PredictorsParameters):
-        return Skinnerbot(
-            context, rng, parameters, fixed=parameters.predictors, levels=levels_from_text(parameters.levels)
-        )
+        return PredictorsSubject(context, rng, parameters)
     kind = getattr(parameters, "kind", str(parameters))
     raise UnavailableSubjectError(f"unknown subject '{kind}'" + did_you_mean(kind, SUBJECT_KINDS))

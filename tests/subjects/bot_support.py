@@ -11,13 +11,14 @@ from __future__ import annotations
 
 import random
 from collections.abc import Iterable
+from typing import Any
 
 from skinnerlab.language import Predicate, parse_conjunction, parse_predicate, parse_term
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.parameters import SkinnerbotParameters
 from skinnerlab.records import PredictorRecord, Record, ReinforcerRecord
 from skinnerlab.subjects import Decision, Observation, SubjectContext
-from skinnerlab.subjects.skinnerbot import Skinnerbot
+from skinnerlab.subjects.skinnerbot import Acting, Skinnerbot
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
 
@@ -40,17 +41,17 @@ def C(text: str) -> Conjunction:  # noqa: N802
     return parse_conjunction(text)
 
 
-def make_bot(seed: int = 0, *, quiet: bool = False, **parameters: object) -> Skinnerbot:
+def make_bot(seed: int = 0, *, quiet: bool = False, **parameters: Any) -> Skinnerbot:
     """A learning skinnerbot in the tiny world; no exploration unless asked for, and §2.6's two
     picks on a tie (the scenarios of these tests were built on them; the default is one)."""
     parameters.setdefault("exploration", 0.0)
     parameters.setdefault("picks_on_tie", 2)
     if quiet:
-        parameters["persistence"] = {**QUIET, **parameters.get("persistence", {})}  # type: ignore[dict-item]
-    return Skinnerbot(CONTEXT, random.Random(seed), SkinnerbotParameters(**parameters))  # type: ignore[arg-type]
+        parameters["persistence"] = {**QUIET, **parameters.get("persistence", {})}
+    return Skinnerbot(CONTEXT, random.Random(seed), SkinnerbotParameters(**parameters))
 
 
-def force_action(bot: Skinnerbot, action: Predicate) -> None:
+def force_action(bot: Acting[Any], action: Predicate) -> None:
     """Make ``action`` the action of the present step in working memory, whatever was decided."""
     bot.memory.replace_action(action)
 
@@ -61,9 +62,9 @@ def text_of(predictor: LivePredictor) -> str:
 
 
 class Driver:
-    """Steps a subject through hand-made observations, from ``t = 0``."""
+    """Steps a subject (the learner or a fixed set) through hand-made observations, from ``t = 0``."""
 
-    def __init__(self, bot: Skinnerbot, t: int = 0) -> None:
+    def __init__(self, bot: Acting[Any], t: int = 0) -> None:
         self.bot = bot
         self.t = t
         self.records: list[Record] = []

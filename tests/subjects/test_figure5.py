@@ -21,7 +21,7 @@ from skinnerlab.paper import FIGURE_6
 from skinnerlab.parameters import PredictorsParameters
 from skinnerlab.protocol import load_protocol
 from skinnerlab.subjects import Observation
-from skinnerlab.subjects.skinnerbot import NOT_REINFORCED, Skinnerbot, levels_from_text
+from skinnerlab.subjects.skinnerbot import NOT_REINFORCED, PredictorsSubject
 
 #: Figure 5: step, the box's percepts, devices, the predictor id (None: clueless), the action,
 #: the requesting predictor, and the subject's own predicates shown at the start of the line.
@@ -69,16 +69,10 @@ def _available(percepts: set[str], devices: dict[str, str]) -> tuple:
 
 
 @pytest.fixture
-def subject() -> Skinnerbot:
+def subject() -> PredictorsSubject:
     protocol = load_protocol("protocols/dmts.yaml").protocol
-    parameters = PredictorsParameters(predictors=list(FIGURE_6), exploration=0.0)
-    bot = Skinnerbot(
-        subject_context(protocol.box),
-        random.Random(170),
-        parameters,
-        fixed=parameters.predictors,
-        levels=levels_from_text(LEVELS),
-    )
+    parameters = PredictorsParameters(predictors=list(FIGURE_6), levels=LEVELS, exploration=0.0)
+    bot = PredictorsSubject(subject_context(protocol.box), random.Random(170), parameters)
     # Steps 2974-2980: water at 2974, then wandering between the dispenser and sw1-loc.
     memory = bot.memory
     history = [
@@ -96,7 +90,7 @@ def subject() -> Skinnerbot:
     return bot
 
 
-def test_figure6_predictors_reproduce_figure5(subject: Skinnerbot) -> None:
+def test_figure6_predictors_reproduce_figure5(subject: PredictorsSubject) -> None:
     for t, percepts, devices, predictor, action, requested_by, internal in FIGURE_5:
         seen = set(percepts.split())
         observation = Observation(
@@ -113,7 +107,7 @@ def test_figure6_predictors_reproduce_figure5(subject: Skinnerbot) -> None:
         assert " ".join(map(str, decision.internal)) == internal, t
 
 
-def test_not_reinforced_marks_the_wait_for_a_trial(subject: Skinnerbot) -> None:
+def test_not_reinforced_marks_the_wait_for_a_trial(subject: PredictorsSubject) -> None:
     """NOT(reinforced) holds seven steps after the water and ends when the sample appears (§3.1)."""
     assert NOT_REINFORCED.name == "NOT"
     observation = Observation(

@@ -32,7 +32,7 @@ from bot_support import (
 from skinnerlab.language import parse_term
 from skinnerlab.parameters import PredictorsParameters
 from skinnerlab.subjects import Observation
-from skinnerlab.subjects.skinnerbot import NOT_REINFORCED, Skinnerbot, levels_from_text
+from skinnerlab.subjects.skinnerbot import NOT_REINFORCED, PredictorsSubject
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL
 
 PRESS_RULE = "RECEIVE(water) ← PRESS(bar)"
@@ -782,11 +782,8 @@ def test_reset_scope(scope: str) -> None:
 
 def _fixed(*predictors: str, levels: dict[str, int] | None = None, exploration: float = 0.0, seed: int = 0) -> Driver:
     """The predictors subject: the skinnerbot's working memory and action selection, no learning."""
-    parameters = PredictorsParameters(predictors=list(predictors), exploration=exploration)
-    bot = Skinnerbot(
-        CONTEXT, random.Random(seed), parameters, fixed=parameters.predictors, levels=levels_from_text(levels or {})
-    )
-    return Driver(bot)
+    parameters = PredictorsParameters(predictors=list(predictors), levels=levels or {}, exploration=exploration)
+    return Driver(PredictorsSubject(CONTEXT, random.Random(seed), parameters))
 
 
 def test_a_predictor_missing_only_an_available_action_selects_it() -> None:

@@ -20,10 +20,15 @@ from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistr
 from skinnerlab.subjects.skinnerbot.merit import merit
 
 if TYPE_CHECKING:
+    # A live predictor points back at its reinforcer (predictor.py imports this module at run
+    # time), and a reinforcer lists its predictors: the part and its owner, one concept in two
+    # modules. The list needs the predictor's type only, so the import is for the type checker and
+    # closes no import cycle at run time.
     from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 
-__all__ = ["ReinforcerState"]
+__all__ = ["Kind", "ReinforcerState"]
 
+#: A primary reinforcer, a conditioned (acquired) stimulus, or the CAN goal of an action (§2.4).
 Kind = Literal["primary", "stimulus", "can"]
 
 

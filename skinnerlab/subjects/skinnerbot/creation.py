@@ -1,0 +1,48 @@
+"""Creation of predictors (§2.6): when a reward was unexpected, or a false alarm came first.
+
+The candidates are the conjunctions of the reinforcer's table that held at the step before the
+reward, except those that are its predictors already and those whose predictor was displaced too
+recently (the cooldown, Amb-20). The ones of top merit, and among them those with the fewest terms,
+are tied; ``picks_on_tie`` of them are chosen at random (§2.6 says two; the default is one).
+"""
+
+from __future__ import annotations
+
+import random
+
+from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
+from skinnerlab.subjects.skinnerbot.merit import merit
+from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
+
+__all__ = ["chosen"]
+
+
+def chosen(
+    state: ReinforcerState,
+    table: list[Conjunction],
+    registry: ConjunctionRegistry,
+    t: int,
+    *,
+    cooldown: int,
+    picks: int,
+    rng: random.Random,
+) -> list[Conjunction]:
+    """The conjunctions to make predictors of ``state``'s reinforcer at step ``t``; ``table`` is
+    the satisfied conjunctions of its table."""
+    taken = {p.conjunction for p in state.predictors}
+    deleted = state.deleted if cooldown else {}
+    counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
+    scored = []
+    for c in table:
+        if c is NULL or c in taken or (c in deleted and t - deleted[c] < cooldown):
+            continue  # a predictor already, or displaced too recently to be proposed again
+        r = rewarded.get(c, 0)  # merit is 0 for a conjunction never rewarded
+        scored.append((merit(r, counts[c] - baseline.get(c, 0)) if r else 0.0, c))
+    if not scored:
+        return []
+    top = max(score for score, _ in scored)
+    tied = [c for score, c in scored if score >= top - 1e-12]
+    fewest = min(len(c) for c in tied)
+    tied = sorted((c for c in tied if len(c) == fewest), key=str)
+    return rng.sample(tied, min(picks, len(tied)))
