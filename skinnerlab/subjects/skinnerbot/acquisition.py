@@ -9,7 +9,7 @@ is primary. A fixed predictor set takes its levels from the same chain (:func:`c
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
@@ -18,35 +18,45 @@ from skinnerlab.subjects.skinnerbot.acting import CAN, INTERNAL, MOVE, PLACE
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
 
-__all__ = ["chain_levels", "conditioned", "stimuli_in"]
+__all__ = ["Conditioning", "chain_levels"]
 
 
-def stimuli_in(conjunction: Conjunction, actions: frozenset[Predicate]) -> tuple[Predicate, ...]:
-    """The predicates of ``conjunction`` that may become conditioned reinforcers, in order: not
-    places, moves, actions or the subject's own predicates (Amb-10)."""
-    return tuple(
-        term.predicate
-        for term in conjunction
-        if not (term.predicate.name in (PLACE, MOVE, *INTERNAL) or term.predicate in actions)
-    )
+class Conditioning:
+    """Which stimuli of a good predictor become conditioned reinforcers, for a subject whose own
+    actions are ``actions`` (Amb-10: not places, moves, actions or its own predicates)."""
 
+    def __init__(self, actions: frozenset[Predicate]) -> None:
+        self.actions = actions
+        self._stimuli: dict[Conjunction, tuple[Predicate, ...]] = {}  # the stimuli in its terms, in order
 
-def conditioned(
-    predictor: LivePredictor, stimuli: Sequence[Predicate], reinforcers: dict[Predicate, ReinforcerState]
-) -> list[Predicate]:
-    """The stimuli of a good predictor (``stimuli``, from :func:`stimuli_in`) that become
-    conditioned reinforcers one level below its goal; known ones at a higher level move up to it
-    (a shorter chain to a primary reinforcer has been found)."""
-    level = predictor.reinforcer.level + 1
-    new: list[Predicate] = []
-    for predicate in stimuli:
-        known = reinforcers.get(predicate)
-        if known is None:
-            if predicate not in new:
-                new.append(predicate)
-        elif known.level > level:
-            known.level = level
-    return new
+    def stimuli(self, conjunction: Conjunction) -> tuple[Predicate, ...]:
+        """The predicates of ``conjunction`` that may become conditioned reinforcers, in order."""
+        found = self._stimuli.get(conjunction)
+        if found is None:
+            found = self._stimuli[conjunction] = tuple(
+                term.predicate
+                for term in conjunction
+                if not (term.predicate.name in (PLACE, MOVE, *INTERNAL) or term.predicate in self.actions)
+            )
+        return found
+
+    def acquired(self, predictor: LivePredictor, reinforcers: Mapping[Predicate, ReinforcerState]) -> list[Predicate]:
+        """The stimuli of ``predictor`` (good, and just successful) that become reinforcers one level
+        below its goal; known ones at a higher level move up to it (a shorter chain to a primary
+        reinforcer has been found, A20)."""
+        stimuli = self._stimuli.get(predictor.conjunction)
+        if stimuli is None:
+            stimuli = self.stimuli(predictor.conjunction)
+        level = predictor.reinforcer.level + 1
+        new: list[Predicate] = []
+        for predicate in stimuli:
+            known = reinforcers.get(predicate)
+            if known is None:
+                if predicate not in new:
+                    new.append(predicate)
+            elif known.level > level:
+                known.level = level
+        return new
 
 
 def chain_levels(

@@ -189,7 +189,8 @@ class Acting(Subject, Generic[P]):
         satisfied = [NULL, *singles, *larger]
         received = [s for s in self.reinforcers.values() if self._received(s, observation)]
         got = {state.predicate for state in received}
-        self._tabulate(received, singles, larger)
+        if received:
+            self._tabulate(received, singles, larger)
         successes: dict[Predicate, list[LivePredictor]] = {}
         by_conjunction = self.by_conjunction
         for conjunction in [*filter(by_conjunction.__contains__, satisfied)]:
@@ -205,7 +206,8 @@ class Acting(Subject, Generic[P]):
                 else:
                     state.false_alarm_since_reward = True
                     self._false_alarm(predictor, t)
-        self._reinforced(received, successes, singles, larger, t)
+        if received:
+            self._reinforced(received, successes, singles, larger, t)
 
     # -- where learning hooks in (a fixed set learns nothing) -------------------------------------
 

@@ -9,8 +9,9 @@
    long as the subset keeps its instrumental terms: a rule without the action cannot stand in for
    one that says what to do (§2.3).
 
-The rules decide; the subject deletes (:meth:`.skinnerbot.Skinnerbot._delete`). Rules 2 and 3
-yield one predictor at a time, so that each deletion is made before the next is judged.
+The rules decide; the subject deletes (:meth:`.skinnerbot.Skinnerbot._delete`). Rule 3 yields one
+predictor at a time, so that each deletion is made before the next is judged (a predictor deleted
+is no longer a subset that can stand in for another); rule 2's judgements are independent.
 """
 
 from __future__ import annotations
@@ -44,20 +45,23 @@ class DeletionRules:
         """Rule 1: whether ``predictor``, which has just applied without its reinforcer, goes."""
         return predictor.demerit < self.rules.false_alarm_demerit
 
-    def displaced(self, successful: list[LivePredictor]) -> Iterator[LivePredictor]:
+    def displaced(self, successful: list[LivePredictor]) -> list[LivePredictor]:
         """Rule 2: the predictors of one reinforcer, among ``successful`` (which all foretold it
-        now), that a better one displaces."""
+        now), that a better one displaces (none goes unless two or more succeeded)."""
         if len(successful) < 2:
-            return
+            return []
         # the best merit among the others: the top one's for all but the top one itself (who can
         # never be displaced: its demerit is at least its merit)
         ranked = sorted(successful, key=lambda p: p.merit, reverse=True)
         top, second = ranked[0], ranked[1].merit
         minimum = self.rules.displace_min_applications
-        for predictor in list(successful):
-            others = second if predictor is top else top.merit
-            if predictor.alive and predictor.applications >= minimum and predictor.demerit < others:
-                yield predictor
+        return [
+            predictor
+            for predictor in successful
+            if predictor.alive
+            and predictor.applications >= minimum
+            and predictor.demerit < (second if predictor is top else top.merit)
+        ]
 
     def subsumed(
         self, state: ReinforcerState, successful: list[LivePredictor]

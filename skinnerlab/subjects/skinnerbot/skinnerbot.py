@@ -20,7 +20,8 @@ from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.parameters import SkinnerbotParameters
 from skinnerlab.records import ReinforcerRecord
-from skinnerlab.subjects.skinnerbot import acquisition, creation, nonstationarity
+from skinnerlab.subjects.skinnerbot import creation, nonstationarity
+from skinnerlab.subjects.skinnerbot.acquisition import Conditioning
 from skinnerlab.subjects.skinnerbot.acting import NOT_REINFORCED, Acting
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL
 from skinnerlab.subjects.skinnerbot.deletion import RULE_1, RULE_2, DeletionRules
@@ -47,7 +48,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
         self._only_primary = parameters.reinforced_by == "primary"
         self._while_present = parameters.stimulus_counting == "presence"
         self.deletion = DeletionRules(parameters.deletion, self.actions)
-        self._stimuli: dict[Conjunction, tuple[Predicate, ...]] = {}  # the stimuli in its terms, in order
+        self.conditioning = Conditioning(self.actions)
 
     def _delete(self, predictor: LivePredictor, t: int, reason: str, *, cool_down: bool = True) -> None:
         """Give ``predictor`` up; unless ``cool_down`` is off, its conjunction is not proposed
@@ -144,23 +145,17 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
         state.false_alarm_since_reward = False
         for predictor in successful:
             if predictor.alive and predictor.merit >= parameters.acquisition_merit:
-                self._acquire_from(predictor, t)
+                # stimuli in a good predictor's antecedent become conditioned reinforcers (§2.4)
+                level = predictor.reinforcer.level + 1
+                for predicate in self.conditioning.acquired(predictor, self.reinforcers):
+                    self._acquire(predicate, level, "stimulus", t, f"in predictor {predictor.id}")
 
     # -- the chain of reinforcers (§2.4) ----------------------------------------------------------
-
-    def _acquire_from(self, predictor: LivePredictor, t: int) -> None:
-        """Stimuli in a good predictor's antecedent become conditioned reinforcers (Amb-10), one
-        level below the goal; a known one moves up when this chain is shorter (A20)."""
-        stimuli = self._stimuli.get(predictor.conjunction)
-        if stimuli is None:
-            stimuli = self._stimuli[predictor.conjunction] = acquisition.stimuli_in(predictor.conjunction, self.actions)
-        level = predictor.reinforcer.level + 1
-        for predicate in acquisition.conditioned(predictor, stimuli, self.reinforcers):
-            self._acquire(predicate, level, "stimulus", t, f"in predictor {predictor.id}")
 
     def _impasse(
         self, goal: Predicate, known: ReinforcerState | None, level: int, requester: LivePredictor
     ) -> ReinforcerState | None:
+        """An impasse: acquire the CAN goal one level below the blocked predictor's, or move it up."""
         if known is None:
             return self._acquire(goal, level + 1, "can", self._t, f"impasse of predictor {requester.id}")
         known.level = level + 1
