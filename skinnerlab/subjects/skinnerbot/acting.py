@@ -39,7 +39,8 @@ MOVE = "GOTO"
 #: The names of the subject's own predicates, never stimuli.
 INTERNAL = (CAN, "NOT")
 
-P = TypeVar("P", SkinnerbotParameters, PredictorsParameters)
+#: The parameters of the subject: the learner's, or the fixed set's (the fields read here are in both).
+P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 
 #: A candidate action of selection, ranked by its first five fields: (-merit, requested?,
 #: look-ahead, -helper merit, id, action, predictor, requester). A plain tuple: one is made per

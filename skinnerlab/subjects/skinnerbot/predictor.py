@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Literal
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
@@ -48,7 +49,7 @@ class LivePredictor:
     def demerit(self) -> float:
         return demerit(self.successes, self.applications)
 
-    def record(self, t: int, event: str, reason: str = "") -> PredictorRecord:
+    def record(self, t: int, event: Literal["created", "deleted", "snapshot"], reason: str = "") -> PredictorRecord:
         """A trace record of this predictor now."""
         return PredictorRecord.model_construct(
             t=t,

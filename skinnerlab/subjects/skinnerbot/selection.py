@@ -55,7 +55,7 @@ class Moment(NamedTuple):
     """What planning reads of the present step, gathered once per step."""
 
     now: frozenset[Predicate]  # true at the present step
-    index: Mapping[Predicate, tuple[int, ...]]  # each remembered predicate's ages, youngest first
+    ages: Mapping[Predicate, tuple[int, ...]]  # each remembered predicate's ages, youngest first
     remembered: frozenset[Predicate]  # every predicate with a retrievable age
     here: str  # the subject's place
     available: frozenset[Predicate]  # the actions it can take now
@@ -142,7 +142,7 @@ class Planner:
 
     def plan_checked(self, conjunction: Conjunction, moment: Moment) -> tuple[Predicate | None, Predicate | None, int]:
         """:meth:`plan_at` for a predictor whose :meth:`prerequisites` the caller has checked already."""
-        now, index, here, available = moment.now, moment.index, moment.here, moment.available
+        now, index, here, available = moment.now, moment.ages, moment.here, moment.available
         terms = self._terms(conjunction)
         blocked: Predicate | None = None
         for d in range(self._reach[conjunction] + 1):
