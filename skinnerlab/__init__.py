@@ -7,6 +7,10 @@ The front door: ``from skinnerlab import run_protocol, read_trace, summary`` (se
 grouped as running, protocols, traces, the predictor language and errors). Each name is imported
 from its module on first use (a module ``__getattr__``), so ``import skinnerlab`` and
 ``skinnerlab.__version__`` cost nothing and the command line starts fast.
+
+Words with one meaning: ``load_*``, ``read_*`` and ``open_*`` take a path and read the file
+(``load_protocol``, ``read_trace``, ``open_trace``); ``parse_*`` takes text (``parse_protocol``,
+``parse_predictor``, ``parse_override``).
 """
 
 from __future__ import annotations

@@ -30,7 +30,7 @@ from typing import Literal
 from skinnerlab.errors import BatchError, BatchInterruptedError, SeedError, SkinnerlabError, TraceError
 from skinnerlab.language.limits import check_integer
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output
-from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, read_protocol
+from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, parse_protocol
 from skinnerlab.run import (
     DEFAULT_RUNS,
     StageFigures,
@@ -210,7 +210,7 @@ def run_seed(
     Takes only plain values, so it runs in a spawned process; Ctrl-C ends the run, leaves no
     partial file and raises KeyboardInterrupt.
     """
-    loaded = read_protocol(text, filename, _extra_overrides(subject, overrides))
+    loaded = parse_protocol(text, filename, _extra_overrides(subject, overrides))
     result = run_protocol(loaded, seed=seed, out=out, force=True, max_steps=max_steps, keep_interrupted=False)
     if result.reason == "interrupted":  # the engine ends the run on Ctrl-C; the batch must stop too
         raise KeyboardInterrupt
@@ -328,7 +328,7 @@ def run_batch(
         raise BatchError(f"seeds are counted from 0, not {min(seeds)}")
     base = load_protocol(protocol)
     override_texts = tuple(overrides)  # plain text, to pass to the workers
-    loaded = read_protocol(base.text, base.filename, _extra_overrides(subject, override_texts))
+    loaded = parse_protocol(base.text, base.filename, _extra_overrides(subject, override_texts))
     model = loaded.protocol
     applied_max_steps(model, max_steps)  # a bad limit fails before anything is made
     directory = Path(out) if out is not None else default_batch_dir(model.name, subject)

@@ -195,9 +195,9 @@ def run_protocol(
     if isinstance(protocol, LoadedProtocol):
         loaded = protocol
         if extra:
-            from skinnerlab.protocol import read_protocol
+            from skinnerlab.protocol import parse_protocol
 
-            loaded = read_protocol(loaded.text, loaded.filename, (*loaded.overrides, *extra))
+            loaded = parse_protocol(loaded.text, loaded.filename, (*loaded.overrides, *extra))
     else:
         loaded = load_protocol(protocol, extra)
     model = loaded.protocol

@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 import inspect
 import pickle
+import pkgutil
 import subprocess
 import sys
 
@@ -155,3 +156,23 @@ def test_the_interrupted_batch_pickles_with_its_result() -> None:
     loaded = pickle.loads(pickle.dumps(errors.BatchInterruptedError("interrupted", result)))
     assert type(loaded) is errors.BatchInterruptedError
     assert str(loaded) == "interrupted" and loaded.result == result and loaded.exit_code == 130
+
+
+def test_load_read_and_open_take_a_path_and_parse_takes_text() -> None:
+    """Words with one meaning (issue 17): a ``load_*``/``read_*``/``open_*`` function's first parameter is a path,
+    a ``parse_*`` function's is text."""
+    for info in pkgutil.walk_packages(skinnerlab.__path__, "skinnerlab."):
+        if info.name.startswith(("skinnerlab.cli", "skinnerlab.__main__")):
+            continue
+        module = importlib.import_module(info.name)
+        for name, function in inspect.getmembers(module, inspect.isfunction):
+            if function.__module__ != info.name or name.startswith("_"):
+                continue
+            first = next(iter(inspect.signature(function).parameters), None)
+            if first is None:
+                continue
+            annotation = str(inspect.signature(function).parameters[first].annotation)
+            if name.startswith(("load_", "read_", "open_")):
+                assert "Path" in annotation, f"{info.name}.{name}({first}: {annotation}) should take a path"
+            elif name.startswith("parse_"):
+                assert annotation == "str", f"{info.name}.{name}({first}: {annotation}) should take text"

@@ -29,9 +29,9 @@ from skinnerlab.protocol.overrides import Override, apply_override, overridden, 
 from skinnerlab.protocol.scalar_positions import scalar_position
 from skinnerlab.protocol.textfile import read_text_file
 from skinnerlab.protocol.validation_problems import validation_problems
-from skinnerlab.protocol.yaml_document import YamlDocument, load_yaml
+from skinnerlab.protocol.yaml_document import YamlDocument, parse_yaml
 
-__all__ = ["LoadedProtocol", "load_protocol", "read_protocol"]
+__all__ = ["LoadedProtocol", "load_protocol", "parse_protocol"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,10 +44,10 @@ class LoadedProtocol:
     overrides: tuple[Override, ...] = ()
 
 
-def read_protocol(text: str, filename: str, overrides: Iterable[Override | str] = ()) -> LoadedProtocol:
+def parse_protocol(text: str, filename: str, overrides: Iterable[Override | str] = ()) -> LoadedProtocol:
     """Validate and check protocol ``text``; raises ProtocolError listing every problem found."""
     parsed = tuple(parse_override(o) if isinstance(o, str) else o for o in overrides)
-    document = load_yaml(text, filename)
+    document = parse_yaml(text, filename)
     data = document.data
     problems: list[Problem] = []
     for override in parsed:
@@ -104,4 +104,4 @@ def load_protocol(path: str | Path, overrides: Iterable[Override | str] = ()) ->
     """
     path = Path(path)
     text = read_text_file(path)
-    return read_protocol(text, str(path), overrides)
+    return parse_protocol(text, str(path), overrides)

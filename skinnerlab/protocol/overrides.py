@@ -14,7 +14,7 @@ from typing import Any, get_args
 from skinnerlab.errors import Problem, ProtocolError, did_you_mean
 from skinnerlab.parameters import SubjectParameters
 from skinnerlab.protocol.model import Protocol
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 __all__ = ["Override", "apply_override", "overridden", "override_problem", "parse_override"]
 
@@ -55,7 +55,7 @@ def parse_override(text: str) -> Override:
             raise ProtocolError([Problem(where, 0, 0, f"unknown key '{path[0]}'" + did_you_mean(path[0], known))])
         path = ("subject", *path)
     try:
-        value = load_yaml(f"value: {raw}\n", where).data["value"] if raw.strip() else ""
+        value = parse_yaml(f"value: {raw}\n", where).data["value"] if raw.strip() else ""
     except ProtocolError:
         value = raw
     return Override(path, value, where)

@@ -1,4 +1,4 @@
-"""Pydantic's validation errors as located problems in plain words, and :func:`load_model`, the join
+"""Pydantic's validation errors as located problems in plain words, and :func:`parse_model`, the join
 of a located document and a model.
 
 Each error's ``loc`` is found in the document (:class:`~skinnerlab.protocol.yaml_document.YamlDocument`),
@@ -22,9 +22,9 @@ import yaml
 from skinnerlab.errors import Problem, ProtocolError, did_you_mean
 from skinnerlab.protocol.allowed_keys import allowed_keys
 from skinnerlab.protocol.scalar_positions import scalar_position
-from skinnerlab.protocol.yaml_document import Loc, YamlDocument, load_yaml
+from skinnerlab.protocol.yaml_document import Loc, YamlDocument, parse_yaml
 
-__all__ = ["load_model", "validation_problems"]
+__all__ = ["parse_model", "validation_problems"]
 
 M = TypeVar("M", bound=pydantic.BaseModel)
 
@@ -267,12 +267,12 @@ def _character_after(node: yaml.Node) -> str:
     return mark.buffer[index : index + 1].strip("\0")
 
 
-def load_model(text: str, filename: str, model: type[M]) -> tuple[M, YamlDocument]:
+def parse_model(text: str, filename: str, model: type[M]) -> tuple[M, YamlDocument]:
     """Load ``text`` as YAML and validate it as ``model``; every fault becomes a :class:`ProtocolError`.
 
     Returns the model instance and the document (to locate later checks in the same file).
     """
-    document = load_yaml(text, filename)
+    document = parse_yaml(text, filename)
     try:
         instance = model.model_validate(document.data)
     except pydantic.ValidationError as error:

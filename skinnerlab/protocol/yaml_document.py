@@ -1,7 +1,7 @@
 """The located YAML document: text parsed once into data and a node tree, so that any ``loc`` (a path
 of keys and indices, as pydantic reports it) leads back to the line and column the user wrote.
 
-:func:`load_yaml` reads the text with the core-schema loader (:mod:`skinnerlab.protocol.yaml_loader`)
+:func:`parse_yaml` reads the text with the core-schema loader (:mod:`skinnerlab.protocol.yaml_loader`)
 and reports every fault as ``FILE:LINE:COL: message``: syntax errors in words
 (:mod:`skinnerlab.protocol.yaml_syntax`), duplicate keys, look-alikes of a space
 (:mod:`skinnerlab.protocol.look_alike_spaces`), an empty file, a top level that is not a mapping, and
@@ -30,7 +30,7 @@ from skinnerlab.protocol.textfile import MAX_FILE_BYTES, text_position
 from skinnerlab.protocol.yaml_loader import TAG_PREFIX, CoreSchemaLoader, LimitError
 from skinnerlab.protocol.yaml_syntax import syntax_problem
 
-__all__ = ["Loc", "YamlDocument", "load_yaml"]
+__all__ = ["Loc", "YamlDocument", "parse_yaml"]
 
 #: A path into the document's data, as pydantic reports it: keys and list indices.
 Loc = Sequence[str | int]
@@ -124,7 +124,7 @@ def _child(node: yaml.Node, segment: str | int) -> tuple[yaml.Node | None, yaml.
     return None
 
 
-def load_yaml(text: str, filename: str) -> YamlDocument:
+def parse_yaml(text: str, filename: str) -> YamlDocument:
     """Parse ``text`` (the contents of ``filename``) into a :class:`YamlDocument` whose root is a mapping.
 
     Raises :class:`ProtocolError` for a syntax error, duplicate keys, an empty file or a top

@@ -10,7 +10,7 @@ from pathlib import Path
 from skinnerlab.engine import ListSink, generator, simulate, subject_context
 from skinnerlab.language.grammar import parse_predicate
 from skinnerlab.language.predicate import Predicate
-from skinnerlab.protocol import load_protocol, read_protocol
+from skinnerlab.protocol import load_protocol, parse_protocol
 from skinnerlab.protocol.model import Protocol
 from skinnerlab.records import RunRecord, StageRecord, StepRecord, TrialRecord
 from skinnerlab.subjects import Decision, Observation, ScriptSubject, Subject
@@ -35,7 +35,7 @@ def dmts_stage(index: int) -> Protocol:
 
 def protocol_from(text: str) -> Protocol:
     """A protocol from YAML text written in a test."""
-    return read_protocol(text, "<test>").protocol
+    return parse_protocol(text, "<test>").protocol
 
 
 def script(protocol: Protocol, actions: Sequence[str], then: str = "stop", seed: int = 0) -> ScriptSubject:

@@ -10,11 +10,11 @@ from skinnerlab.protocol.check_names import check_names
 from skinnerlab.protocol.check_phase_graph import check_phase_graph
 from skinnerlab.protocol.check_scope import check_expressions
 from skinnerlab.protocol.model import Protocol
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 
 def protocol(text: str) -> Protocol:
-    return Protocol.model_validate(load_yaml(text, "p.yaml").data)
+    return Protocol.model_validate(parse_yaml(text, "p.yaml").data)
 
 
 def test_the_base_protocol_has_no_findings() -> None:

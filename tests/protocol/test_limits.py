@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 from skinnerlab.cli import app
 from skinnerlab.errors import Problem, ProtocolError
 from skinnerlab.language.limits import MAX_INTEGER, MAX_NESTING
-from skinnerlab.protocol import read_protocol
+from skinnerlab.protocol import parse_protocol
 from skinnerlab.trace import read_trace
 
 BARPRESS = (Path(__file__).resolve().parents[2] / "protocols" / "barpress.yaml").read_text(encoding="utf-8")
@@ -33,7 +33,7 @@ def replaced(old: str, new: str) -> str:
 
 def problems(text: str, overrides: tuple[str, ...] = ()) -> list[Problem]:
     with pytest.raises(ProtocolError) as caught:
-        read_protocol(text, "p.yaml", overrides)
+        parse_protocol(text, "p.yaml", overrides)
     return caught.value.problems
 
 
@@ -122,7 +122,7 @@ def test_numbers_too_large_to_fit_are_located(old: str, new: str, line: int) -> 
 
 def test_the_largest_numbers_load() -> None:
     text = replaced(EVERY, f"      every: uniform(5, {MAX_INTEGER})\n").replace("after: 300,", f"after: {MAX_INTEGER},")
-    assert read_protocol(text, "p.yaml").protocol.stages[1].trial is not None
+    assert parse_protocol(text, "p.yaml").protocol.stages[1].trial is not None
 
 
 # --- item 8: distributions and parameters out of their domain -----------------------------------

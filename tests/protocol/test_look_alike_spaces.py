@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from yaml_support import yaml_problems
 
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 # --------------------------------------------------------------------------------------------------
 # Look-alikes of a space
@@ -40,7 +40,7 @@ def test_every_look_alike_of_a_space_in_the_indentation_is_named(character: str,
 
 def test_look_alikes_inside_quoted_and_block_values_are_text() -> None:
     text = "a: \"x\u00a0y\"\nb: x\u00a0y\nc: |\n  one\n  \u00a0two\nd: >\n  one\n  \u3000two\ne: 'p\n  \u00a0q'\n"
-    assert load_yaml(text, "p.yaml").data == {
+    assert parse_yaml(text, "p.yaml").data == {
         "a": "x\u00a0y",
         "b": "x\u00a0y",
         "c": "one\n\u00a0two\n",

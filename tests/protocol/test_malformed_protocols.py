@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import pytest
 
 from skinnerlab.errors import Problem, ProtocolError
-from skinnerlab.protocol import read_protocol
+from skinnerlab.protocol import parse_protocol
 
 BASE = """\
 name: base
@@ -517,7 +517,7 @@ CASES = [
 
 def problems_of(case: Case) -> list[Problem]:
     with pytest.raises(ProtocolError) as caught:
-        read_protocol(case.text, "p.yaml", case.overrides)
+        parse_protocol(case.text, "p.yaml", case.overrides)
     error = caught.value
     assert error.problems, "a ProtocolError must list at least one problem"
     for problem in error.problems:
@@ -529,7 +529,7 @@ def problems_of(case: Case) -> list[Problem]:
 
 
 def test_the_base_protocol_is_valid() -> None:
-    loaded = read_protocol(BASE, "p.yaml")
+    loaded = parse_protocol(BASE, "p.yaml")
     assert loaded.protocol.name == "base"
 
 
@@ -562,7 +562,7 @@ def test_every_problem_is_reported_not_just_the_first() -> None:
 
 def test_set_on_a_protocol_without_a_subject_section() -> None:
     text = replaced("subject: {kind: skinnerbot}\n", "")
-    loaded = read_protocol(text, "p.yaml", ["subject.exploration=0.3"])
+    loaded = parse_protocol(text, "p.yaml", ["subject.exploration=0.3"])
     assert loaded.protocol.subject.kind == "skinnerbot"
     assert loaded.protocol.subject.exploration == 0.3
 

@@ -6,7 +6,7 @@ import pytest
 import yaml
 
 from skinnerlab.protocol.scalar_positions import scalar_position
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 # --------------------------------------------------------------------------------------------------
 # scalar_position
@@ -29,7 +29,7 @@ wrapped: AT(sw1-loc)
 
 @pytest.mark.parametrize("key", ["plain", "single", "double", "literal", "folded", "wrapped"])
 def test_scalar_position_finds_the_word_in_the_file(key: str) -> None:
-    document = load_yaml(SCALARS, "s.yaml")
+    document = parse_yaml(SCALARS, "s.yaml")
     node = document.node_at((key,))
     assert isinstance(node, yaml.ScalarNode)
     offset = node.value.index("extnded")
@@ -41,7 +41,7 @@ def test_scalar_position_finds_the_word_in_the_file(key: str) -> None:
 
 
 def test_scalar_position_exact_numbers() -> None:
-    document = load_yaml(SCALARS, "s.yaml")
+    document = parse_yaml(SCALARS, "s.yaml")
     assert scalar_position(document.node_at(("plain",)), 1, 1) == (1, 8)
     assert scalar_position(document.node_at(("single",)), 1, 1) == (2, 10)  # the quote adds 1
     assert scalar_position(document.node_at(("single",)), 1, 4) == (2, 14)  # '' is one character
@@ -50,11 +50,11 @@ def test_scalar_position_exact_numbers() -> None:
 
 
 def test_scalar_position_just_past_the_end() -> None:
-    document = load_yaml(SCALARS, "s.yaml")
+    document = parse_yaml(SCALARS, "s.yaml")
     node = document.node_at(("plain",))
     assert scalar_position(node, 1, len(node.value) + 1) == (1, len(SCALARS.splitlines()[0]) + 1)
 
 
 def test_scalar_position_with_windows_line_endings() -> None:
-    document = load_yaml("a: 1\r\nwhen: |\r\n  x\r\n  & y = zz\r\n", "w.yaml")
+    document = parse_yaml("a: 1\r\nwhen: |\r\n  x\r\n  & y = zz\r\n", "w.yaml")
     assert scalar_position(document.node_at(("when",)), 2, 7) == (4, 9)

@@ -10,11 +10,11 @@ from yaml_support import Box, Lever, one_problem, problems_of
 
 from skinnerlab.errors import Problem, ProtocolError
 from skinnerlab.protocol.textfile import LINE_BREAK
-from skinnerlab.protocol.validation_problems import load_model, validation_problems
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.validation_problems import parse_model, validation_problems
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 # --------------------------------------------------------------------------------------------------
-# validation_problems and load_model
+# validation_problems and parse_model
 # --------------------------------------------------------------------------------------------------
 
 
@@ -25,7 +25,7 @@ def test_unknown_key_with_did_you_mean_and_allowed_keys() -> None:
 
 
 def test_unknown_key_without_the_model_has_no_hint() -> None:
-    document = load_yaml("name: b\nlight: {color: red, colour: red}\n", "b.yaml")
+    document = parse_yaml("name: b\nlight: {color: red, colour: red}\n", "b.yaml")
     with pytest.raises(pydantic.ValidationError) as caught:
         Box.model_validate(document.data)
     (problem,) = validation_problems(document, caught.value)
@@ -122,7 +122,7 @@ def test_problems_are_sorted_by_position_and_deduplicated() -> None:
 
 def test_protocol_error_str_is_one_file_line_col_message_per_line() -> None:
     with pytest.raises(ProtocolError) as caught:
-        load_model("name: b\nlight:\n  colour: red\n  level: -1\n", "protocols/box.yaml", Box)
+        parse_model("name: b\nlight:\n  colour: red\n  level: -1\n", "protocols/box.yaml", Box)
     assert str(caught.value).splitlines() == [
         "protocols/box.yaml:3:3: light: missing required key 'color'",
         "protocols/box.yaml:3:3: light.colour: unknown key 'colour'; did you mean 'color'?; allowed keys: color, level",
@@ -132,7 +132,7 @@ def test_protocol_error_str_is_one_file_line_col_message_per_line() -> None:
 
 def test_load_model_returns_the_model_and_the_document() -> None:
     text = "name: b\nlight: {color: red}\ninputs:\n  - {kind: lever, name: bar}\nlights: {on: {color: x}}\n"
-    box, document = load_model(text, "b.yaml", Box)
+    box, document = parse_model(text, "b.yaml", Box)
     assert isinstance(box.inputs[0], Lever)
     assert list(box.lights) == ["on"]
     assert document.position(("inputs", 0, "name")) == (4, 25)
@@ -142,7 +142,7 @@ def test_load_model_returns_the_model_and_the_document() -> None:
 @given(st.text(alphabet="ab: -[]{}'\"\n\t#&*!|>,~0.1", max_size=40))
 def test_bad_input_never_escapes_as_anything_but_protocol_error(text: str) -> None:
     try:
-        load_model(text, "fuzz.yaml", Box)
+        parse_model(text, "fuzz.yaml", Box)
     except ProtocolError as error:
         assert error.problems
         assert all(p.file == "fuzz.yaml" and p.line >= 1 and p.column >= 1 for p in error.problems)
@@ -168,7 +168,7 @@ def test_a_faulty_value_used_through_aliases_is_reported_once() -> None:
 @given(st.text(alphabet="ab: -[]{}'\"\n#&*|>,\u00a0\u200b\u3000\ufeff\u2028\r", max_size=40))
 def test_look_alikes_and_odd_breaks_never_escape_and_are_always_located(text: str) -> None:
     try:
-        load_model(text, "fuzz.yaml", Box)
+        parse_model(text, "fuzz.yaml", Box)
     except ProtocolError as error:
         assert error.problems
         assert all(p.file == "fuzz.yaml" and p.line >= 1 and p.column >= 1 for p in error.problems)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from yaml_support import yaml_problems
 
-from skinnerlab.protocol.yaml_document import YamlDocument, load_yaml
+from skinnerlab.protocol.yaml_document import YamlDocument, parse_yaml
 
 # --------------------------------------------------------------------------------------------------
 # Duplicate keys
@@ -29,7 +29,7 @@ def test_duplicate_keys_inside_lists_and_flow_mappings() -> None:
 
 
 def test_a_key_overriding_a_merged_one_is_not_a_duplicate() -> None:
-    data = load_yaml("a: &a {k: 1}\nb:\n  <<: *a\n  k: 2\n", "p.yaml").data
+    data = parse_yaml("a: &a {k: 1}\nb:\n  <<: *a\n  k: 2\n", "p.yaml").data
     assert data["b"] == {"k": 2}
 
 
@@ -55,7 +55,7 @@ empty:
 
 @pytest.fixture
 def box_document() -> YamlDocument:
-    return load_yaml(BOX, "box.yaml")
+    return parse_yaml(BOX, "box.yaml")
 
 
 def test_position_of_values_and_keys(box_document: YamlDocument) -> None:

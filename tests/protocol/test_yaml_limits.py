@@ -13,14 +13,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from skinnerlab.errors import Problem, ProtocolError
-from skinnerlab.protocol import read_protocol, yaml_loader
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol import parse_protocol, yaml_loader
+from skinnerlab.protocol.yaml_document import parse_yaml
 from skinnerlab.protocol.yaml_loader import MAX_DEPTH, MAX_NODES
 
 
 def yaml_problem(text: str) -> Problem:
     with pytest.raises(ProtocolError) as caught:
-        load_yaml(text, "p.yaml")
+        parse_yaml(text, "p.yaml")
     (problem,) = caught.value.problems
     return problem
 
@@ -99,7 +99,7 @@ def test_the_protocol_bomb_of_the_issue_is_refused_at_its_alias() -> None:
     text = protocol_bomb(15)
     assert len(text) < 1500
     with pytest.raises(ProtocolError) as caught:
-        read_protocol(text, "bomb.yaml")
+        parse_protocol(text, "bomb.yaml")
     (problem,) = caught.value.problems
     match = re.match(r"the document is too large: with the alias '(\*\w+)' \(([\d,]+) nodes\)", problem.message)
     assert match, problem.message
@@ -119,7 +119,7 @@ def test_a_merge_bomb_is_refused_before_pyyaml_flattens_a_merge(monkeypatch: pyt
 
 
 def test_merge_keys_within_the_limit_still_merge() -> None:
-    data = load_yaml(merge_bomb(8), "p.yaml").data
+    data = parse_yaml(merge_bomb(8), "p.yaml").data
     assert data["l8"] == {"k": "v", **{f"k{level}": "v" for level in range(1, 9)}}
 
 
@@ -135,7 +135,7 @@ def test_the_limit_counts_nodes_exactly(monkeypatch: pytest.MonkeyPatch) -> None
     monkeypatch.setattr(yaml_loader, "MAX_NODES", 20)
     # root mapping, 2 keys, the list &a (1 + 3 items) and the list of 3 aliases of it (1 + 3 * 4)
     exactly = "a: &a [1, 2, 3]\nb: [*a, *a, *a]\n"
-    assert expanded_size(load_yaml(exactly, "p.yaml").data) == 20
+    assert expanded_size(parse_yaml(exactly, "p.yaml").data) == 20
     problem = yaml_problem(exactly.replace("3]\n", "3, 4]\n"))
     assert (problem.line, problem.column) == (2, 13)  # the third alias passes 20
     problem = yaml_problem(exactly + "c: x\n")
@@ -164,7 +164,7 @@ def test_a_document_loads_exactly_when_its_expanded_size_is_within_the_limit(tex
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(yaml_loader, "MAX_NODES", limit)
         if size <= limit:
-            assert load_yaml(text, "p.yaml").data == yaml.safe_load(text)
+            assert parse_yaml(text, "p.yaml").data == yaml.safe_load(text)
         else:
             assert "the document is too large" in yaml_problem(text).message
 
@@ -199,7 +199,7 @@ def test_block_nesting_past_the_limit_is_located() -> None:
 
 
 def test_nesting_up_to_the_limit_loads() -> None:
-    data = load_yaml("a: " + "[" * (MAX_DEPTH - 1) + "]" * (MAX_DEPTH - 1) + "\n", "p.yaml").data
+    data = parse_yaml("a: " + "[" * (MAX_DEPTH - 1) + "]" * (MAX_DEPTH - 1) + "\n", "p.yaml").data
     depth = 0
     value = data["a"]
     while isinstance(value, list):
@@ -272,8 +272,8 @@ stages:
 
 def test_a_long_protocol_with_shared_trials_loads() -> None:
     text = large_protocol(200)
-    document = load_yaml(text, "large.yaml")
+    document = parse_yaml(text, "large.yaml")
     size = expanded_size(document.data)
     assert 0.2 * MAX_NODES < size < MAX_NODES  # large, but within the limit
-    loaded = read_protocol(text, "large.yaml")
+    loaded = parse_protocol(text, "large.yaml")
     assert len(loaded.protocol.stages) == 200

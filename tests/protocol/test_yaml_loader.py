@@ -9,7 +9,7 @@ import pytest
 import yaml
 from yaml_support import yaml_problems
 
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 # --------------------------------------------------------------------------------------------------
 # YAML 1.2 core schema, not YAML 1.1
@@ -51,19 +51,19 @@ from skinnerlab.protocol.yaml_document import load_yaml
     ],
 )
 def test_scalars_follow_the_yaml_1_2_core_schema(written: str, expected: Any) -> None:
-    value = load_yaml(f"light: {written}\n", "p.yaml").data["light"]
+    value = parse_yaml(f"light: {written}\n", "p.yaml").data["light"]
     assert value == expected
     assert type(value) is type(expected)
 
 
 def test_infinity_and_nan() -> None:
-    data = load_yaml("a: .inf\nb: -.Inf\nc: .nan\n", "p.yaml").data
+    data = parse_yaml("a: .inf\nb: -.Inf\nc: .nan\n", "p.yaml").data
     assert data["a"] == math.inf and data["b"] == -math.inf and math.isnan(data["c"])
 
 
 def test_document_keeps_key_order_text_and_root() -> None:
     text = "zeta: 1\nalpha: [on, off]\nmid: {b: 2, a: 1}\n"
-    document = load_yaml(text, "p.yaml")
+    document = parse_yaml(text, "p.yaml")
     assert list(document.data) == ["zeta", "alpha", "mid"]
     assert list(document.data["mid"]) == ["b", "a"]
     assert document.data["alpha"] == ["on", "off"]
@@ -73,7 +73,7 @@ def test_document_keeps_key_order_text_and_root() -> None:
 
 def test_anchors_aliases_and_merge_keys_are_allowed() -> None:
     text = "base: &base {color: red, level: 2}\nlight:\n  <<: *base\n  level: 3\nsame: *base\n"
-    data = load_yaml(text, "p.yaml").data
+    data = parse_yaml(text, "p.yaml").data
     assert data["light"] == {"color": "red", "level": 3}
     assert data["same"] == {"color": "red", "level": 2}
 

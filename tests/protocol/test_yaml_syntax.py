@@ -1,4 +1,4 @@
-"""Tests of load_yaml's reports: syntax errors in words, empty files, top levels that are not mappings."""
+"""Tests of parse_yaml's reports: syntax errors in words, empty files, top levels that are not mappings."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import pytest
 from yaml_support import yaml_problems
 
 from skinnerlab.protocol import yaml_document
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.yaml_document import parse_yaml
 from skinnerlab.protocol.yaml_loader import MAX_DEPTH
 
 # --------------------------------------------------------------------------------------------------
@@ -103,7 +103,7 @@ def test_a_duplicate_anchor_is_worded_and_located() -> None:
 
 def test_a_text_over_the_size_limit_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(yaml_document, "MAX_FILE_BYTES", 2 * 2**20)
-    assert load_yaml("a: " + "x" * (2 * 2**20 - 4) + "\n", "p.yaml").data["a"].startswith("x")
+    assert parse_yaml("a: " + "x" * (2 * 2**20 - 4) + "\n", "p.yaml").data["a"].startswith("x")
     (problem,) = yaml_problems("a: " + "é" * 2**20 + "\n")  # fewer characters than the limit, more bytes
     assert (problem.line, problem.message) == (
         0,
@@ -112,6 +112,6 @@ def test_a_text_over_the_size_limit_is_refused(monkeypatch: pytest.MonkeyPatch) 
 
 
 def test_a_byte_order_mark_at_the_start_of_the_text_is_no_fault() -> None:
-    assert load_yaml("\ufeffa: 1\n", "p.yaml").data == {"a": 1}
+    assert parse_yaml("\ufeffa: 1\n", "p.yaml").data == {"a": 1}
     (problem,) = yaml_problems("\ufeffa: 1\nb: c: d\n")
     assert (problem.line, problem.column) == (2, 5)

@@ -8,8 +8,8 @@ import pytest
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator
 
 from skinnerlab.errors import Problem, ProtocolError
-from skinnerlab.protocol.validation_problems import load_model
-from skinnerlab.protocol.yaml_document import load_yaml
+from skinnerlab.protocol.validation_problems import parse_model
+from skinnerlab.protocol.yaml_document import parse_yaml
 
 # --------------------------------------------------------------------------------------------------
 # Tiny models: nested, list of models, dict of models, discriminated and plain unions, a validator
@@ -84,9 +84,9 @@ class Stimuli(Strict):
 
 
 def problems_of(text: str, model: type[BaseModel] = Box) -> list[Problem]:
-    """The problems ``load_model`` reports for ``text`` (which must be faulty)."""
+    """The problems ``parse_model`` reports for ``text`` (which must be faulty)."""
     with pytest.raises(ProtocolError) as caught:
-        load_model(text, "box.yaml", model)
+        parse_model(text, "box.yaml", model)
     return caught.value.problems
 
 
@@ -98,5 +98,5 @@ def one_problem(text: str, model: type[BaseModel] = Box) -> Problem:
 
 def yaml_problems(text: str) -> list[Problem]:
     with pytest.raises(ProtocolError) as caught:
-        load_yaml(text, "p.yaml")
+        parse_yaml(text, "p.yaml")
     return caught.value.problems
