@@ -14,10 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from difflib import get_close_matches
-from typing import TYPE_CHECKING, Any, NamedTuple
-
-if TYPE_CHECKING:  # the batch layer imports this module: name its result for the type checker only
-    from skinnerlab.batch import BatchResult
+from typing import Any, NamedTuple
 
 __all__ = [
     "BatchError",
@@ -174,11 +171,15 @@ class BatchError(SkinnerlabError):
 
 
 class BatchInterruptedError(BatchError):
-    """Ctrl-C during a batch; every finished trace is kept, so running it again resumes it."""
+    """Ctrl-C during a batch; every finished trace is kept, so running it again resumes it.
+
+    ``result`` is the :class:`skinnerlab.batch.BatchResult` so far (typed loosely here: this module is
+    the bottom of the house and imports nothing of skinnerlab).
+    """
 
     exit_code = 130
 
-    def __init__(self, message: str, result: BatchResult) -> None:
+    def __init__(self, message: str, result: Any) -> None:
         super().__init__(message)
         self.result = result
 
