@@ -24,7 +24,7 @@ FIGURE_4: tuple[str, ...] = (
 )
 
 #: Figure 6: the predictors behind trial 170, in order of application. Predictor 25 is printed
-#: "HEAR(PUMP) & AT(A2):fut"; it is read here as model-spec.md Amb-15/16 says (the pump, the dispenser).
+#: "HEAR(PUMP) & AT(A2):fut"; it is read here as docs/model.md R15, R16 say (the pump, the dispenser).
 FIGURE_6: tuple[str, ...] = (
     "293: SEE(switch1) ← AT(port-loc):past & NOT(reinforced):prev & GOTO(sw1-loc):prev",
     "148: SEE(light) ← NOT(reinforced):past & SEE(switch2):prev & GOTO(sw2-loc):prev",
@@ -36,7 +36,7 @@ FIGURE_6: tuple[str, ...] = (
     "25: RECEIVE(water) ← HEAR(pump) & AT(dispenser):fut",
 )
 
-#: The chain of Figure 4's goals (A20): water, the pump, the ability to press, the switches, the
+#: The chain of Figure 4's goals (§2.4): water, the pump, the ability to press, the switches, the
 #: light, the ability to poke.
 FIGURE_4_LEVELS: dict[str, int] = {
     "RECEIVE(water)": 0,

@@ -2,7 +2,7 @@
 
 A protocol names its subject and may override any parameter; ``--set subject.key=value`` on the
 command line overrides it again. Every choice the paper leaves open is a named parameter here
-(``shared/notes/model-spec.md`` §4 and §6 give the readings and their reasons). Only data lives
+(``docs/model.md`` gives each reading, R1 … R24, and its reasons). Only data lives
 here: the subjects that use these parameters import this module, never the other way round.
 """
 
@@ -35,8 +35,8 @@ class _Parameters(BaseModel):
 
 
 #: Working-memory persistence in steps per predicate kind (§2.2: AT and GOTO 2, SEE and HEAR 6,
-#: PRESS 8; the rest are readings of model-spec.md Amb-3). Counted from the last time the item
-#: was true (Amb-1).
+#: PRESS 8; the rest are docs/model.md R3). Counted from the last time the item was true
+#: (docs/model.md R1).
 DEFAULT_PERSISTENCE: dict[str, int] = {
     "AT": 2,
     "GOTO": 2,
@@ -51,7 +51,7 @@ DEFAULT_PERSISTENCE: dict[str, int] = {
 
 
 class Deletion(_Parameters):
-    """Thresholds of the three deletion rules (§2.6; model-spec.md Amb-8)."""
+    """Thresholds of the three deletion rules (§2.6; docs/model.md R8)."""
 
     false_alarm_demerit: Probability = Field(
         0.3, description="Rule 1: after a false alarm, delete a predictor whose demerit is below this."
@@ -66,7 +66,7 @@ class Deletion(_Parameters):
     cooldown: NonNegativeCount = Field(
         300,
         description="Steps for which a conjunction whose predictor was displaced (rules 2 and 3) is not made "
-        "a predictor of that reinforcer again (a reset lifts it; model-spec.md Amb-20: no churn).",
+        "a predictor of that reinforcer again (a reset lifts it; docs/model.md R20: no churn).",
     )
 
 
@@ -92,7 +92,7 @@ class Nonstationarity(_Parameters):
     clears: Literal["tables-and-predictors", "predictors"] = Field(
         "tables-and-predictors",
         description="What a reset clears: the reinforcer's conjunction tables and its predictors' success "
-        "counts (§2.1.2), or only the predictors' counts (a reading that fails, model-spec.md §12b).",
+        "counts (§2.1.2), or only the predictors' counts (a reading that failed elsewhere, docs/model.md R11).",
     )
 
 
@@ -135,7 +135,7 @@ class SkinnerbotParameters(_Parameters):
     )
     grow_on: Literal["every-reward", "trigger"] = Field(
         "trigger",
-        description="Grow new conjunctions at every receipt of the reinforcer (Amb-7), or only when a "
+        description="Grow new conjunctions at every receipt of the reinforcer (docs/model.md R7), or only when a "
         "predictor would be created (an unexpected reward or a false alarm since the last one).",
     )
     stimulus_counting: Literal["onset", "presence"] = Field(
@@ -144,7 +144,7 @@ class SkinnerbotParameters(_Parameters):
     reinforced_by: Literal["acquired", "primary"] = Field(
         "acquired",
         description="What makes NOT(reinforced) false: any acquired reinforcer except CAN goals, "
-        "or only primary ones (§3.1; model-spec.md Amb-4).",
+        "or only primary ones (§3.1; docs/model.md R4).",
     )
     acquisition_merit: Probability = Field(
         0.5, description="A stimulus becomes a conditioned reinforcer in a predictor of this merit (§2.4)."
@@ -182,7 +182,7 @@ class PredictorsParameters(_Parameters):
     levels: dict[str, NonNegativeCount] = Field(
         default_factory=dict,
         description="Each goal's level in the chain (0 = primary), e.g. {'SEE(light)': 4}; "
-        "by default derived from the predictors (A20).",
+        "by default derived from the predictors (§2.4).",
     )
     exploration: Probability = 0.0
     lookahead: Annotated[int, Field(ge=0, le=3)] = 2

@@ -3,7 +3,7 @@
 A symbol is built once per text and reused, so equality is identity. It is an ``int`` whose value
 is the CRC-32 of its text: Python then hashes it in C (an ``int``'s hash is its value), which
 matters because the learner's per-step loop looks symbols up in dicts and sets hundreds of times a
-step (architecture.md, the hot path), and the hash, being derived from the text, is the same in
+step (the hot path; docs/model.md, "Speed"), and the hash, being derived from the text, is the same in
 every process, so set orders and hence traces are reproducible. Little else of ``int`` is kept:
 symbols order and format by their text, are always true, and refuse arithmetic and comparison
 with numbers. What cannot be refused from Python: a JSON encoder, or indexing a list, would see

@@ -25,9 +25,9 @@ class Printed(NamedTuple):
     canonical: str
 
 
-# Copied from shared/paper/operant-conditioning-in-skinnerbots.md. The figures print the arrow as
-# "  $\leftarrow$  " (two spaces each side), kept here as "  ←  "; §2.4 and §4.2 print the
-# predictors as LaTeX, transcribed with ← and "\ \&\ " as "  &  ".
+# Copied from the paper (Touretzky & Saksida 1997, Adaptive Behavior 5(3/4):219-247). The figures
+# print the arrow as "  $\leftarrow$  " (two spaces each side), kept here as "  ←  "; §2.4 and
+# §4.2 print the predictors as LaTeX, transcribed with ← and "\ \&\ " as "  &  ".
 FIGURE_4 = [
     Printed(
         "Figure 4",

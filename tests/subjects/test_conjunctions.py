@@ -1,4 +1,4 @@
-"""The conjunction registry and a reinforcer's two tables (§2.3; model-spec.md A7, A10, A12, Amb-5)."""
+"""The conjunction registry and a reinforcer's two tables (§2.3, §2.6; docs/model.md R5)."""
 
 from __future__ import annotations
 

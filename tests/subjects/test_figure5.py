@@ -3,7 +3,7 @@
 The predictors subject is started from a working memory consistent with the paper's account
 ("waiting for a new trial to begin": the last water seven steps back, the subject not at the port
 for the last two steps) and given, step by step, the percepts and actions the DMTS box offers.
-Predictor 25 is read as model-spec.md Amb-15/16 say: HEAR(PUMP) is HEAR(pump), AT(A2) the dispenser.
+Predictor 25 is read as docs/model.md R15, R16 say: HEAR(PUMP) is HEAR(pump), AT(A2) the dispenser.
 The goals' levels are the chain of Figure 4 (water, pump, CAN(PRESS), SEE(switch), SEE(light),
 CAN(POKE)), as the learner holds them by trial 170.
 """

@@ -1,6 +1,6 @@
 """The skinnerbot's learning rules, one per test, driven step by step through Skinnerbot.act
-(§2.3-§2.6, §2.1.2, §3.1; model-spec.md A13-A27, Amb-4, Amb-7, Amb-8, Amb-10, Amb-11, Amb-20,
-pitfalls 12.3, 12.4, 12.7, 12.8).
+(§2.3-§2.6, §2.1.2, §3.1; docs/model.md readings R4, R6-R12, R14, R20, R24 and pitfalls P3, P4,
+P7, P8).
 
 The world is tiny (bot_support): actions GOTO(a), GOTO(b), PRESS(bar); primary reinforcer
 RECEIVE(water). A step's action is forced where the test needs to know which terms hold; the
@@ -55,7 +55,7 @@ def _press(driver: Driver, *, reward: bool, light: bool = False) -> None:
     driver.step("", "GOTO(a)", reward=reward)
 
 
-# -- creation (§2.6, A13-A15) ---------------------------------------------------------------------
+# -- creation (§2.6) -------------------------------------------------------------------------------
 
 
 def test_creation_only_when_the_reinforcer_has_just_been_received() -> None:
@@ -74,7 +74,7 @@ def test_creation_only_when_the_reinforcer_has_just_been_received() -> None:
 
 def test_creation_only_after_an_unexpected_reward_or_a_false_alarm() -> None:
     """A reward the predictors expected, with no false alarm since the last one, creates nothing;
-    one false alarm makes the next reward create predictors (§2.6, A14)."""
+    one false alarm makes the next reward create predictors (§2.6)."""
     driver = _press_learner()
     assert driver.predictor_records("created")[0].reason == "unexpected reward"
     driver.idle(10)
@@ -142,7 +142,7 @@ SINGLES = {"RECEIVE(water) ← SEE(light)", "RECEIVE(water) ← HEAR(pump)", "RE
 def test_ties_go_to_the_fewest_terms_and_two_are_picked_at_random() -> None:
     """§2.6: 'If several conjunctions are tied for top score, the ones with the fewest number of
     terms are selected. If there are still several candidates, two are chosen at random'
-    (pitfall 12.7: not one)."""
+    (docs/model.md P7: not one)."""
     picked = Counter()
     for seed in range(20):
         created = _three_way_tie(seed, picks=2)
@@ -164,7 +164,7 @@ def test_one_pick_on_a_tie_with_picks_on_tie_1() -> None:
 
 
 def test_a_single_top_candidate_makes_a_single_predictor() -> None:
-    """Amb-20: pick min(2, k) of the k tied candidates."""
+    """docs/model.md R20: pick min(2, k) of the k tied candidates."""
     driver = _press_learner(picks_on_tie=2)
     assert len(driver.created()) == 1
 
@@ -197,12 +197,12 @@ def test_a_conjunction_already_a_predictor_is_not_created_twice() -> None:
     assert driver.bot.by_conjunction[press.conjunction] == [press]
 
 
-# -- deletion (§2.6, A16-A19, pitfall 12.4) ------------------------------------------------------
+# -- deletion (§2.6; docs/model.md R8, P4) ---------------------------------------------------------
 
 
 def test_rule_1_a_false_alarm_with_a_low_demerit_deletes() -> None:
     """Default minimum demerit 0.3: a never-successful predictor survives false alarms 1-4
-    (D(0, 4) = 0.357) and goes at the 5th (D(0, 5) = 0.286) (Amb-8)."""
+    (D(0, 4) = 0.357) and goes at the 5th (D(0, 5) = 0.286) (docs/model.md R8)."""
     driver = _press_learner()
     press = driver.predictor(PRESS_RULE)
     for alarm in range(1, 5):
@@ -275,7 +275,7 @@ def test_rule_2_a_confidently_worse_predictor_is_displaced() -> None:
 def test_rule_2_waits_for_the_minimum_number_of_applications() -> None:
     """With a minimum of 10 applications the weak predictor survives the 6th and 7th lit presses,
     though its demerit is already below the other's merit (D(7, 9) = 0.813 < M(7, 7) = 0.832),
-    and goes at the 8th, its 10th application (Amb-8)."""
+    and goes at the 8th, its 10th application (docs/model.md R8)."""
     driver, history = _displacement(10)
     assert history[5] == (8, 6, True)
     assert history[6] == (9, 7, True)
@@ -288,7 +288,7 @@ def test_rule_2_waits_for_the_minimum_number_of_applications() -> None:
 
 @pytest.mark.parametrize(("cooldown", "again"), [(500, False), (0, True)])
 def test_a_displaced_conjunction_is_not_proposed_again_at_once(cooldown: int, again: bool) -> None:
-    """Amb-20: no churn. After rule 2 displaced PRESS(bar), it is the best candidate not already a
+    """docs/model.md R20: no churn. After rule 2 displaced PRESS(bar), it is the best candidate not already a
     predictor at the next creation (single terms only, max_terms = 1), but within the cooldown
     it is passed over."""
     driver = Driver(make_bot(quiet=True, max_terms=1, deletion={"cooldown": cooldown}))
@@ -382,7 +382,7 @@ def test_rule_3_thresholds_are_settings() -> None:
     ]
 
 
-# -- growth of conjunctions (§2.3, A10-A11, Amb-6, Amb-7) ------------------------------------------
+# -- growth of conjunctions (§2.3; docs/model.md R6, R7) -------------------------------------------
 
 
 def _seeded_table(**parameters: object) -> Driver:
@@ -400,7 +400,7 @@ def _seeded_table(**parameters: object) -> Driver:
     PRESS(bar)    20   0    0       no
     ============ ==== ==== ======= ======
 
-    Over the whole table (population SD, Amb-6) the rate bar is 0.261 + 0.310 = 0.570: HEAR(pump)
+    Over the whole table (population SD, docs/model.md R6) the rate bar is 0.261 + 0.310 = 0.570: HEAR(pump)
     only; the count bar 5.83 + 4.88 = 10.71: the null conjunction and GOTO(a), not HEAR(pump)
     (10). So HEAR(pump) is best by rate alone, GOTO(a) by count alone, SEE(light) by neither.
     Judged among the single terms only, the bars are 0.622 and 9.51: the same two are best.
@@ -436,7 +436,7 @@ def test_best_conjunctions_grow_by_rate_or_by_count(pools: str) -> None:
     assert driver.created() == ["RECEIVE(water) ← HEAR(pump)"]  # M(10, 11) = 0.812, the top merit
     assert _pairs(driver) == {"GOTO(a) & HEAR(pump)"}
     state, registry = driver.state(), driver.bot.registry
-    assert state.samples(registry, C("GOTO(a) & HEAR(pump)")) == 0  # counted from the next step (Amb-7)
+    assert state.samples(registry, C("GOTO(a) & HEAR(pump)")) == 0  # counted from the next step (docs/model.md R7)
 
 
 def test_a_stricter_best_threshold_grows_less() -> None:
@@ -478,12 +478,12 @@ def test_growth_at_every_reward_when_asked() -> None:
 
 def test_growth_waits_for_a_reward_that_calls_for_new_predictors_by_default() -> None:
     """The default reading (grow_on='trigger', docs/model.md): an expected reward grows nothing,
-    as it creates nothing (§2.6); model-spec.md Amb-7's 'on each receipt' is grow_on='every-reward'."""
+    as it creates nothing (§2.6); growing 'on each receipt' (docs/model.md R7) is grow_on='every-reward'."""
     assert "PRESS(bar) & SEE(light)" not in _expected_reward_with_the_light()
     assert "PRESS(bar) & SEE(light)" in _expected_reward_with_the_light(grow_on="every-reward")
 
 
-# -- conditioned reinforcers (§2.4, A20, Amb-10, pitfall 12.8) --------------------------------------
+# -- conditioned reinforcers (§2.4; docs/model.md R10, P8) -----------------------------------------
 
 
 def test_a_stimulus_in_a_good_predictor_becomes_a_reinforcer() -> None:
@@ -552,7 +552,7 @@ def _acquire_the_pump(driver: Driver) -> None:
 
 @pytest.mark.parametrize(("counting", "received"), [("onset", 1), ("presence", 3)])
 def test_a_stimulus_reinforcer_is_received_at_its_onset(counting: str, received: int) -> None:
-    """A pump heard for three steps running is one receipt (model-spec.md §12b: counting every
+    """A pump heard for three steps running is one receipt (docs/model.md R23: counting every
     step of presence gives endless false alarms); 'presence' is the other reading."""
     driver = Driver(make_bot(quiet=True, stimulus_counting=counting))
     _acquire_the_pump(driver)
@@ -566,7 +566,7 @@ def test_a_stimulus_reinforcer_is_received_at_its_onset(counting: str, received:
 
 
 def test_places_actions_and_internal_predicates_never_become_stimulus_reinforcers() -> None:
-    """Amb-10: AT (controllable through GOTO), actions and NOT(reinforced) stay out of the chain,
+    """docs/model.md R10: AT (controllable through GOTO), actions and NOT(reinforced) stay out of the chain,
     though good predictors hold them; HEAR(pump) in the same position is acquired."""
     driver = Driver(make_bot(picks_on_tie=50))
     for _ in range(12):  # NOT(reinforced) true at the first step of each 9-step cycle
@@ -586,7 +586,7 @@ def test_places_actions_and_internal_predicates_never_become_stimulus_reinforcer
         assert not predictor.conjunction.term_set & own, text_of(predictor)
 
 
-# -- CAN goals and NOT(reinforced) (§2.4-§2.5, §3.1, A21-A22, A26, Amb-4) ---------------------------
+# -- CAN goals and NOT(reinforced) (§2.4-§2.5, §3.1; docs/model.md R4, R24) ------------------------
 
 NO_PRESS = (GOTO_A, GOTO_B)
 
@@ -636,7 +636,7 @@ def test_a_can_goal_is_pursued_only_when_requested() -> None:
 
 
 def test_not_reinforced_holds_when_no_reinforcer_is_in_working_memory() -> None:
-    """§3.1, Amb-4: NOT(reinforced) is true while no reinforcer is remembered: none before the
+    """§3.1, docs/model.md R4: NOT(reinforced) is true while no reinforcer is remembered: none before the
     first water, gone while RECEIVE(water) is in memory (6 steps), back at the 7th step after."""
     driver = Driver(make_bot(quiet=True))
     assert NOT_REINFORCED in driver.step("", "PRESS(bar)").internal
@@ -666,7 +666,7 @@ def test_not_reinforced_counts_acquired_stimuli_but_not_can_goals() -> None:
     assert P("CAN(PRESS(bar))") in driver.bot.memory.at(0)
 
 
-# -- nonstationarity (§2.1.2, §3.1, A27, Amb-11) ----------------------------------------------------
+# -- nonstationarity (§2.1.2, §3.1; docs/model.md R11) ---------------------------------------------
 
 
 def _established(successes: int = 20, **nonstationarity: object) -> Driver:
@@ -777,7 +777,7 @@ def test_reset_scope(scope: str) -> None:
     assert driver.state().rewarded == {}
 
 
-# -- action selection (§2.5, A23-A25, Amb-12-Amb-14) ------------------------------------------------
+# -- action selection (§2.5; docs/model.md R12-R14) ------------------------------------------------
 
 
 def _fixed(*predictors: str, levels: dict[str, int] | None = None, exploration: float = 0.0, seed: int = 0) -> Driver:

@@ -1,5 +1,6 @@
-"""The readings that make or break DMTS learning (model-spec.md §12b, docs/model.md), as regression
-tests: with the default the four stages are learnt; flipped, they are not.
+"""The readings that make or break DMTS learning (docs/model.md R3, R11, R23, and "An earlier,
+exploratory implementation" there), as regression tests: with the default the four stages are
+learnt; flipped, they are not.
 
 Measured here (``benchmarks/dmts_learning.py --set ...``, 5 seeds, see the issue notes): PRESS
 persistence of 4 instead of the paper's 8 breaks learning (0 of 5 seeds, the sample press has faded
@@ -45,7 +46,7 @@ def test_press_persistence_of_four_breaks_learning(default_accuracy: float) -> N
 
 
 def test_stimuli_counted_while_present_weaken_learning() -> None:
-    """§12b: a stimulus reinforcer counted as received on every step it is present, not at its
+    """docs/model.md R23: a stimulus reinforcer counted as received on every step it is present, not at its
     onset, gives false alarms at every step after the first (measured: 3 of 5 seeds pass, mean 0.68,
     one seed at 0.00; the default passes 5 of 5, mean 0.96)."""
     seeds = (0, 1, 2, 3, 4)

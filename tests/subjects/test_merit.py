@@ -1,4 +1,4 @@
-"""Merit and demerit (§2.6, Figure 2; model-spec.md A8, Q1-Q4, note section 3, pitfalls 12.1-12.2)."""
+"""Merit and demerit (§2.6, Figure 2, and the values §2.6 works out; docs/model.md pitfalls P1-P2)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from skinnerlab.subjects.skinnerbot import demerit, merit
 
-#: model-spec.md note section 3: r, n, M(r, n), D(r, n), to 4 decimals.
+#: r, n, M(r, n), D(r, n), to 4 decimals, worked out from §2.6's formulas.
 WORKED = [
     (0, 0, 0.0000, 1.0000),
     (1, 1, 0.2000, 1.0000),
@@ -57,7 +57,7 @@ def test_constants_order_the_three_cases() -> None:
 
 @pytest.mark.parametrize("r", [0, 1, 5])
 def test_no_samples_means_merit_0_and_demerit_1(r: int) -> None:
-    """§2.6 'For n = 0 the merit is defined to be 0 and the demerit 1' (pitfall 12.1: a port had
+    """§2.6 'For n = 0 the merit is defined to be 0 and the demerit 1' (docs/model.md P1: a port had
     these the wrong way round)."""
     assert merit(r, 0) == 0.0
     assert demerit(r, 0) == 1.0

@@ -26,7 +26,7 @@ def test_a_fixed_set_counts_its_predictors_but_learns_nothing() -> None:
     """It keeps its rules and their counts (merit ranks them) and creates, deletes or acquires nothing."""
     parameters = PredictorsParameters(predictors=["7: RECEIVE(water) ← PRESS(bar)", "8: RECEIVE(water) ← SEE(light)"])
     driver = Driver(PredictorsSubject(CONTEXT, random.Random(0), parameters))
-    goals = {predicate: state.level for predicate, state in driver.bot.reinforcers.items()}  # its chain's (A20)
+    goals = {predicate: state.level for predicate, state in driver.bot.reinforcers.items()}  # its chain's (§2.4)
     pressed = False
     for t in range(60):
         decision = driver.step("SEE(light)" if t % 7 == 0 else "", reward=pressed)

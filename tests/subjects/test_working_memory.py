@@ -1,5 +1,5 @@
-"""Working memory: per-kind persistence and the temporal terms (§2.2, Tables 1 and 2; model-spec.md
-A2-A4, Amb-1, Amb-2, pitfalls 12.5-12.6)."""
+"""Working memory: per-kind persistence and the temporal terms (§2.2, Tables 1 and 2;
+docs/model.md R1-R3, pitfalls P5-P6)."""
 
 from __future__ import annotations
 
@@ -31,13 +31,13 @@ EXAMPLES = {"AT": "AT(a)", "GOTO": "GOTO(a)", "SEE": "SEE(light)", "HEAR": "HEAR
 @pytest.mark.parametrize(("kind", "steps"), PAPER_PERSISTENCE)
 def test_paper_persistence_per_kind(kind: str, steps: int) -> None:
     """§2.2: 'AT and GOTO predicates last for two time steps, SEE and HEAR for six, and PRESS for
-    eight' (pitfall 12.5: not one uniform window)."""
+    eight' (docs/model.md P5: not one uniform window)."""
     assert DEFAULT_PERSISTENCE[kind] == steps
     assert _memory().keep(P(EXAMPLES[kind])) == steps
 
 
 def test_readings_for_kinds_the_paper_does_not_give() -> None:
-    """Amb-3: POKE 8 (a specialised action, like PRESS), RECEIVE 6, NOT(reinforced) 4 (the
+    """docs/model.md R3: POKE 8 (a specialised action, like PRESS), RECEIVE 6, NOT(reinforced) 4 (the
     Figure 5 trace needs 2-5), CAN 0 (recomputed every step)."""
     assert {kind: DEFAULT_PERSISTENCE[kind] for kind in ("POKE", "RECEIVE", "NOT", "CAN")} == {
         "POKE": 8,
@@ -66,7 +66,7 @@ def test_parameters_keep_the_paper_values_for_kinds_not_given() -> None:
 
 @pytest.mark.parametrize(("kind", "steps"), PAPER_PERSISTENCE)
 def test_an_item_is_retrievable_for_its_persistence_after_it_was_true(kind: str, steps: int) -> None:
-    """Amb-1: retrievable while its age since it was last true is ≤ k (AT: ages 0, 1, 2; not 3)."""
+    """docs/model.md R1: retrievable while its age since it was last true is ≤ k (AT: ages 0, 1, 2; not 3)."""
     item = P(EXAMPLES[kind])
     memory = _memory()
     if kind in ("GOTO", "PRESS"):
@@ -96,7 +96,7 @@ def test_at_seen_at_ages_0_to_2_but_not_3() -> None:
 
 def test_persistence_counts_from_the_last_time_the_item_was_true() -> None:
     """An item that stays true stays retrievable; it fades k steps after it was last true, not
-    after its onset (Amb-1)."""
+    after its onset (docs/model.md R1)."""
     at_a = P("AT(a)")
     memory = _memory()
     for _ in range(10):
@@ -151,7 +151,7 @@ def test_table_1_history() -> None:
 
 
 def test_table_1_retrospective_terms() -> None:
-    """At the moment water is received (T), the terms that held at t = T−1 (Table 2, Amb-2):
+    """At the moment water is received (T), the terms that held at t = T−1 (Table 2, docs/model.md R2):
     age 1 → now, age 2 → :prev and :past, AT at age 0 → :fut."""
     assert _table_1().retrospective_terms() == _terms(
         "HEAR(pump)",
@@ -166,7 +166,7 @@ def test_table_1_retrospective_terms() -> None:
 
 
 def test_fut_only_for_at() -> None:
-    """:fut is the subject's next place; the reward itself is not a :fut term (pitfall 12.6: all
+    """:fut is the subject's next place; the reward itself is not a :fut term (docs/model.md P6: all
     four tags exist)."""
     terms = _table_1().retrospective_terms()
     assert {t for t in terms if t.tag.value == "fut"} == _terms("AT(dispenser):fut")

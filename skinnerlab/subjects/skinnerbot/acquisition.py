@@ -1,4 +1,4 @@
-"""Acquired reinforcers (§2.4, A20, Amb-10): the chain that leads back to a primary reinforcer.
+"""Acquired reinforcers (§2.4; docs/model.md R10, R24): the chain that leads back to a primary reinforcer.
 
 A stimulus in the antecedent of a good predictor (merit at least ``acquisition_merit``, that has
 just succeeded) becomes a conditioned reinforcer one level below the predictor's goal; a known one
@@ -23,7 +23,7 @@ __all__ = ["Conditioning", "chain_levels"]
 
 class Conditioning:
     """Which stimuli of a good predictor become conditioned reinforcers, for a subject whose own
-    actions are ``actions`` (Amb-10: not places, moves, actions or its own predicates)."""
+    actions are ``actions`` (docs/model.md R10: not places, moves, actions or its own predicates)."""
 
     def __init__(self, actions: frozenset[Predicate]) -> None:
         self.actions = actions
@@ -43,7 +43,7 @@ class Conditioning:
     def acquired(self, predictor: LivePredictor, reinforcers: Mapping[Predicate, ReinforcerState]) -> list[Predicate]:
         """The stimuli of ``predictor`` (good, and just successful) that become reinforcers one level
         below its goal; known ones at a higher level move up to it (a shorter chain to a primary
-        reinforcer has been found, A20)."""
+        reinforcer has been found, §2.4)."""
         stimuli = self._stimuli.get(predictor.conjunction)
         if stimuli is None:
             stimuli = self.stimuli(predictor.conjunction)
@@ -64,7 +64,7 @@ def chain_levels(
 ) -> dict[Predicate, int]:
     """Levels by the chain for a fixed set: ``known`` (the primary reinforcers at 0) and a
     stimulus in a predictor of a level-L goal, or the CAN goal of an action there, at most L + 1
-    (A20)."""
+    (§2.4)."""
     levels = dict(known)
     changed = True
     while changed:

@@ -52,13 +52,13 @@ class Acting(Subject, Generic[P]):
     """A subject that acts on its predictors: working memory, known reinforcers, selection (§2.5)."""
 
     # Readings that only the learner's parameters vary; a fixed set keeps these.
-    #: A requested CAN goal ranks at the requester's merit times the helper's, times this (A22).
+    #: A requested CAN goal ranks at the requester's merit times the helper's, times this (§2.5; docs/model.md R14).
     _request_discount: float = 1.0
-    #: Only primary reinforcers in working memory make NOT(reinforced) false (Amb-4).
+    #: Only primary reinforcers in working memory make NOT(reinforced) false (docs/model.md R4).
     _only_primary: bool = False
-    #: A stimulus reinforcer counts as received on every step it is present, not only at onset (§12b).
+    #: A stimulus reinforcer counts as received on every step it is present, not only at onset (docs/model.md R23).
     _while_present: bool = False
-    #: The recent window of applications each predictor keeps (§2.1.2, Amb-11).
+    #: The recent window of applications each predictor keeps (§2.1.2; docs/model.md R11).
     _window: int = 10
 
     def __init__(self, context: SubjectContext, rng: random.Random, parameters: P) -> None:
@@ -159,7 +159,7 @@ class Acting(Subject, Generic[P]):
         return decision
 
     def _not_reinforced(self) -> bool:
-        """No reinforcer (CAN goals aside; or, by choice, no primary one) is in working memory (Amb-4)."""
+        """No reinforcer (CAN goals aside; or, by choice, no primary one) is in working memory (docs/model.md R4)."""
         only_primary = self._only_primary
         remembered = self.memory.index()
         for state in self.reinforcers.values():
@@ -171,7 +171,7 @@ class Acting(Subject, Generic[P]):
 
     def _received(self, state: ReinforcerState, observation: Observation) -> bool:
         """Whether the reinforcer arrived now: primary ones when delivered, stimuli at onset (or
-        while present, by choice), CAN goals while the action is available (§12b)."""
+        while present, by choice), CAN goals while the action is available (docs/model.md R23)."""
         predicate = state.predicate
         if state.kind == "primary":
             return predicate in observation.reinforcers
@@ -259,9 +259,9 @@ class Acting(Subject, Generic[P]):
     def _best(
         self, available: frozenset[Predicate], here: str
     ) -> tuple[Predicate, LivePredictor, LivePredictor | None] | None:
-        """The action of the best applicable predictor: the most basic goal first (A23); within a
+        """The action of the best applicable predictor: the most basic goal first (§2.5; docs/model.md R14); within a
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
-        merit times its own, discounted, A22), then a direct action before a requested one, then
+        merit times its own, discounted, R14), then a direct action before a requested one, then
         the least look-ahead."""
         plan = self.planner.plan_checked
         moment = Moment.of(self.memory, here, available)

@@ -3,7 +3,7 @@
 One registry for every reinforcer: each step the terms that held at the previous step are found
 in working memory, and every kept conjunction all of whose terms are among them is *satisfied*
 and counted once. Conjunctions are indexed by one of their terms, so a step only tests the
-conjunctions whose key term held (the hot path; architecture.md). A reinforcer's own table reads
+conjunctions whose key term held (the hot path; docs/model.md, "Speed"). A reinforcer's own table reads
 these global counts from the step it was acquired or last reset (see :mod:`.reinforcer`).
 """
 

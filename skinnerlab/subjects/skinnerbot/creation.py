@@ -2,7 +2,7 @@
 
 The candidates are the conjunctions of the reinforcer's table that held at the step before the
 reward, except those that are its predictors already and those whose predictor was displaced too
-recently (the cooldown, Amb-20). The ones of top merit, and among them those with the fewest terms,
+recently (the cooldown, docs/model.md R20). The ones of top merit, and among them those with the fewest terms,
 are tied; ``picks_on_tie`` of them are chosen at random (§2.6 says two; the default is one).
 """
 

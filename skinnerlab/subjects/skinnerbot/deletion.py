@@ -1,4 +1,4 @@
-"""The three deletion rules (§2.6, Amb-8): which predictors the learner gives up, and why.
+"""The three deletion rules (§2.6; docs/model.md R8): which predictors the learner gives up, and why.
 
 1. After a false alarm, a predictor whose demerit is below a minimum goes: even its upper bound on
    the reward rate is poor.

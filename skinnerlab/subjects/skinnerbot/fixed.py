@@ -3,7 +3,7 @@
 It has the learner's working memory and action selection (:mod:`.acting`), so a set of rules in the
 paper's notation (Figure 4, Figure 6) can be run as they stand; it counts each predictor's
 applications and successes (their merit ranks them), but creates, deletes and acquires nothing.
-Each consequent's level in the chain is given, or derived from the set (A20).
+Each consequent's level in the chain is given, or derived from the set (§2.4).
 """
 
 from __future__ import annotations

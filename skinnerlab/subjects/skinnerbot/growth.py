@@ -1,10 +1,10 @@
-"""Growth of the conjunction tables (§2.3, Amb-6, Amb-7): the best conjunctions joined with the best terms.
+"""Growth of the conjunction tables (§2.3; docs/model.md R6, R7): the best conjunctions joined with the best terms.
 
 "Best" is a reward rate or a reward count at least ``best_sd`` standard deviations above the mean
 over the reinforcer's table (population SD; conjunctions never satisfied since the reinforcer's
-acquisition or reset have rate 0, Amb-6). The best conjunctions that held at the step before the
+acquisition or reset have rate 0, R6). The best conjunctions that held at the step before the
 reward are each joined with the best single terms that held, up to ``max_terms`` terms; a new
-conjunction counts from zero (Amb-7). It runs when the reward calls for new predictors, as
+conjunction counts from zero (R7). It runs when the reward calls for new predictors, as
 creation does (``grow_on``).
 """
 

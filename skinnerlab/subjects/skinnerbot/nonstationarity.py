@@ -1,4 +1,4 @@
-"""The nonstationarity detector (§2.1.2, §3.1, Amb-11): when the world changes, start counting again.
+"""The nonstationarity detector (§2.1.2, §3.1; docs/model.md R11): when the world changes, start counting again.
 
 A predictor that was established before its recent window (enough applications, high merit) and
 whose window is now confidently worse (the window's demerit below that long-run merit) has turned

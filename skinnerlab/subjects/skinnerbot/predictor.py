@@ -19,7 +19,7 @@ __all__ = ["LivePredictor"]
 
 @dataclass(eq=False, slots=True)
 class LivePredictor:
-    """One predictor in use: ``reinforcer ← conjunction``, with its own application counts (Amb-9)."""
+    """One predictor in use: ``reinforcer ← conjunction``, with its own application counts (docs/model.md R9)."""
 
     id: int
     reinforcer: ReinforcerState

@@ -75,7 +75,7 @@ class ReinforcerState:
         return [NULL, *filter(self.excluded.isdisjoint, singles), *filter(self.larger.__contains__, larger)]
 
     def add_larger(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> bool:
-        """Start counting a larger conjunction for this reinforcer, from zero (Amb-7)."""
+        """Start counting a larger conjunction for this reinforcer, from zero (docs/model.md R7)."""
         if len(conjunction) < 2 or conjunction in self.larger:
             return False
         registry.add(conjunction)

@@ -1,13 +1,13 @@
 """Action selection (§2.5): find predictors the subject can satisfy by acting now, best reinforcer first.
 
 A predictor applies when every term holds, or can be made to hold, with one action now; a goal of
-the chain is preferred by its level (water before the pump before the light, A23). Terms are
+the chain is preferred by its level (water before the pump before the light, §2.5). Terms are
 aligned at an evaluation time ``T+d`` for ``d = 0 .. lookahead``: with ``d = 1`` the action taken
 now fills a ``:prev`` slot, and with ``d = 2`` one further ``GOTO`` may be planned, as the shuttling
-of Figure 5 (steps 2981-2982) requires (model-spec.md §5, Amb-12). Terms about steps after now are
+of Figure 5 (steps 2981-2982) requires (docs/model.md R12). Terms about steps after now are
 checked against working memory at decision time (a state true now is taken to persist), except the
 subject's place, which follows its moves. ``CAN`` goals are pursued only when a predictor of
-another goal is blocked because its action is not available here (§2.5, A22): the request is
+another goal is blocked because its action is not available here (§2.5): the request is
 marked ``[req by N]``.
 """
 

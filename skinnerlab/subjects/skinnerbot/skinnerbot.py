@@ -52,7 +52,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
 
     def _delete(self, predictor: LivePredictor, t: int, reason: str, *, cool_down: bool = True) -> None:
         """Give ``predictor`` up; unless ``cool_down`` is off, its conjunction is not proposed
-        again for that reinforcer for a while (Amb-20)."""
+        again for that reinforcer for a while (docs/model.md R20)."""
         if not predictor.alive:
             return
         predictor.alive = False

@@ -3,9 +3,9 @@
 
 Each step's sensory and action predicates are kept with their time. A predicate stays retrievable
 while its age since it was *last* true is within its kind's persistence (AT and GOTO 2 steps, SEE
-and HEAR 6, PRESS 8; model-spec.md Amb-1: the only reading that fits Figure 5). The learner reads
+and HEAR 6, PRESS 8; docs/model.md R1: the only reading that fits Figure 5). The learner reads
 it two ways: retrospectively, which terms held at the previous step ``t = T−1`` (``:fut`` meaning
-true now, ``:prev`` at ``T−2``, ``:past`` at some earlier step still remembered; Amb-2), and for
+true now, ``:prev`` at ``T−2``, ``:past`` at some earlier step still remembered; docs/model.md R2), and for
 action selection, which terms hold or can be made to hold a step or two ahead.
 """
 
@@ -155,7 +155,7 @@ class WorkingMemory:
         return age in self.ages(predicate)
 
     def retrospective_terms(self, location: str = "AT") -> set[Term]:
-        """The terms that held at the previous step ``t = T−1``, seen from now (Amb-2).
+        """The terms that held at the previous step ``t = T−1``, seen from now (docs/model.md R2).
 
         ``p`` (now) if p was true at T−1, ``p:prev`` if at T−2, ``p:past`` if at T−2 or earlier
         and still remembered, and ``AT(x):fut`` if AT(x) is true now (``:fut`` only for AT, whose
