@@ -2,11 +2,12 @@
 exploratory implementation" there), as regression tests: with the default the four stages are
 learnt; flipped, they are not.
 
-Measured here (``benchmarks/dmts_learning.py --set ...``, 5 seeds, see the issue notes): PRESS
-persistence of 4 instead of the paper's 8 breaks learning (0 of 5 seeds, the sample press has faded
-by the match press), and counting stimuli while present rather than at onset weakens it (3 of 5).
-Without the nonstationarity reset, or with a reset of the predictors' counts only, this
-implementation still learns (5 of 5): deletion rules 2 and 3 displace the stale predictors.
+Measured here (``benchmarks/dmts_learning.py --set ...``, 5 seeds; docs/model.md, "What was
+measured"): PRESS persistence of 4 instead of the paper's 8 breaks learning (0 of 5 seeds, the
+sample press has faded by the match press), and counting stimuli while present rather than at
+onset weakens it (3 of 5). Without the nonstationarity reset, or with a reset of the predictors'
+counts only, this implementation still learns (5 of 5): deletion rules 2 and 3 displace the stale
+predictors.
 """
 
 from __future__ import annotations
