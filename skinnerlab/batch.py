@@ -15,6 +15,7 @@ needs the usual ``if __name__ == "__main__":`` guard around it.
 from __future__ import annotations
 
 import contextlib
+import functools
 import multiprocessing
 import os
 import signal
@@ -223,10 +224,14 @@ def _discard(partial: Path) -> None:
         partial.unlink(missing_ok=True)
 
 
-def _run_seed_reporting(*arguments: object) -> SeedFigures:
+_SeedArguments = tuple[str, str, int, str | None, tuple[str, ...], str, int | None]
+"""The arguments of :func:`run_seed`, in order: plain values, so they pass to a spawned worker."""
+
+
+def _run_seed_reporting(*arguments: *_SeedArguments) -> SeedFigures:
     """``run_seed``, with any failure turned into a SeedError that says what went wrong in one line."""
     try:
-        return run_seed(*arguments)  # type: ignore[arg-type]
+        return run_seed(*arguments)
     except SkinnerlabError as error:
         raise SeedError(str(error)) from None
     except Exception as error:  # a bug: name it and where it happened, so it can be reported
@@ -364,6 +369,7 @@ def run_batch(
         todo: list[int] = []
         for seed in seeds:
             path = directory / trace_name(seed)
+            found: SeedFigures | str | None
             if force:  # every seed runs again, but a file that is not a trace of ours is still refused
                 refusal = _refusal(path, loaded)
                 verdict, found = ("run", None) if refusal is None else ("refuse", refusal)
@@ -377,7 +383,7 @@ def run_batch(
             else:
                 todo.append(seed)
 
-        def arguments(seed: int) -> tuple[object, ...]:
+        def arguments(seed: int) -> _SeedArguments:
             out = str(directory / trace_name(seed))
             return (base.text, base.filename, seed, subject, override_texts, out, max_steps)
 
@@ -385,7 +391,7 @@ def run_batch(
         if workers <= 1:  # in this process: fast to start, and a debugger sees everything
             with _noticing_interrupts() as interrupted:
                 for seed in todo:
-                    finish(seed, lambda seed=seed: _run_seed_reporting(*arguments(seed)), interrupted)
+                    finish(seed, functools.partial(_run_seed_reporting, *arguments(seed)), interrupted)
         elif todo:
             _run_in_pool(todo, workers, arguments, finish)
     except KeyboardInterrupt:
@@ -402,7 +408,7 @@ def run_batch(
 def _run_in_pool(
     todo: list[int],
     workers: int,
-    arguments: Callable[[int], tuple[object, ...]],
+    arguments: Callable[[int], _SeedArguments],
     finish: Callable[[int, Callable[[], SeedFigures]], None],
 ) -> None:
     """Run the seeds in spawned worker processes, settling each as it ends; on Ctrl-C stop the workers."""
@@ -416,7 +422,7 @@ def _run_in_pool(
             futures[pool.submit(_run_seed_reporting, *arguments(seed))] = seed
         for future in as_completed(futures):
             settled.add(future)
-            finish(futures[future], lambda future=future: _result(future))
+            finish(futures[future], functools.partial(_result, future))
     except KeyboardInterrupt:
         for future in futures:
             future.cancel()

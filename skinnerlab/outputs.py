@@ -119,7 +119,7 @@ def clear_partial(partial: Path, ours: Callable[[Path], bool], error: type[Skinn
 
 def write_replacing(
     path: Path,
-    write: Callable[[Path], None],
+    write: Callable[[Path], object],
     *,
     ours: Callable[[Path], bool],
     error: type[SkinnerlabError] = SkinnerlabError,

@@ -24,6 +24,8 @@ __all__ = [
 ]
 
 Outcome = Literal["correct", "incorrect", "omission"]
+StageEnd = Literal["trials", "criterion", "steps", "regress", "max_steps", "interrupted", "script"]
+RunEnd = Literal["completed", "max_steps", "interrupted", "script"]
 
 
 class Record(BaseModel):
@@ -78,7 +80,7 @@ class StageRecord(Record):
     stage: str
     index: int = Field(description="Its position in the protocol (0-based).")
     start: int
-    reason: Literal["trials", "criterion", "steps", "regress", "max_steps", "interrupted", "script"]
+    reason: StageEnd
     trials: int
     steps: int
     reinforcers: int = Field(description="Primary reinforcers received.")
@@ -121,7 +123,7 @@ class RunRecord(Record):
 
     topic: ClassVar[str] = "/run"
 
-    reason: Literal["completed", "max_steps", "interrupted", "script"]
+    reason: RunEnd
     steps: int
     stages_completed: int
 

@@ -65,7 +65,7 @@ class CompiledEffect:
 
 
 def compile_condition(
-    condition: Condition, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+    condition: Condition, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset[str]]
 ) -> Test:
     """A closure for ``condition`` with trial variables bound (``domains``: each variable's values)."""
     if isinstance(condition, Always):
@@ -115,7 +115,7 @@ def compile_condition(
 
 
 def compile_effect(
-    effect: Assign, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+    effect: Assign, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset[str]]
 ) -> CompiledEffect | None:
     """The effect with variables bound; None when its guard can never hold."""
     guard: Test | None = None

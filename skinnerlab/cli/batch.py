@@ -49,8 +49,8 @@ def seed_table(result: BatchResult) -> Table:
     from skinnerlab.trace.tables import LAST_TRIALS
 
     stages: list[str] = []
-    for outcome in result.outcomes.values():
-        for stage in outcome.figures.stages if outcome.figures is not None else ():
+    for settled in result.outcomes.values():
+        for stage in settled.figures.stages if settled.figures is not None else ():
             if stage.record.stage not in stages:
                 stages.append(stage.record.stage)
     table = Table(title=f"{result.protocol} · {result.subject} · {result.directory}", title_justify="left")

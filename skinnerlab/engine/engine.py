@@ -13,14 +13,14 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import NamedTuple, cast
 
 from skinnerlab.box.simulator import BoxSimulator, Glimpse
 from skinnerlab.engine.sink import RecordSink
 from skinnerlab.engine.trainer import Trainer
 from skinnerlab.errors import SubjectError, did_you_mean
 from skinnerlab.protocol.model import Box, Protocol
-from skinnerlab.records import Record, RunRecord, StageRecord, StepRecord
+from skinnerlab.records import Record, RunEnd, RunRecord, StageEnd, StageRecord, StepRecord
 from skinnerlab.subjects import Decision, Observation, Subject, SubjectContext, create_subject
 
 __all__ = ["Engine", "RunEnding", "StepOutcome", "SubjectError", "generator", "simulate", "subject_context"]
@@ -44,7 +44,7 @@ def subject_context(box: Box) -> SubjectContext:
 class RunEnding:
     """How a run ended: why, after how many steps, and each stage's figures."""
 
-    reason: str
+    reason: RunEnd
     steps: int
     stages: list[StageRecord] = field(default_factory=list)
     stages_completed: int = 0
@@ -312,7 +312,7 @@ class Engine:
             return self._close("max_steps")
         return None
 
-    def _close(self, reason: str) -> RunEnding:
+    def _close(self, reason: RunEnd) -> RunEnding:
         """Write the closing records (the open trial and stage, the predictors, the RunRecord)."""
         self._closing = True
         self._running = False
@@ -320,8 +320,8 @@ class Engine:
         # The last step that ran: a Ctrl-C between a step's record and the next step must not make
         # the closing records go back in time.
         last = max(t - 1, self._recorded, 0)
-        if not trainer.finished:
-            for record in trainer.abort(last, reason):
+        if not trainer.finished:  # so the reason is not "completed", which comes with the trainer finished
+            for record in trainer.abort(last, cast(StageEnd, reason)):
                 write(record)
                 if isinstance(record, StageRecord):
                     self._stages.append(record)

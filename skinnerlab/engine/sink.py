@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import Protocol, TypeVar, runtime_checkable
 
 from skinnerlab.records import Record
 
 __all__ = ["ListSink", "NullSink", "RecordSink"]
+
+R = TypeVar("R", bound=Record)
 
 
 @runtime_checkable
@@ -26,7 +28,7 @@ class ListSink:
     def write(self, record: Record) -> None:
         self.records.append(record)
 
-    def of(self, kind: type[Record]) -> list:
+    def of(self, kind: type[R]) -> list[R]:
         """The records of one kind, in order."""
         return [r for r in self.records if isinstance(r, kind)]
 

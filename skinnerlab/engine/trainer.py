@@ -17,7 +17,7 @@ from skinnerlab.engine.trial import TrialPlan, TrialRun, applied, compile_trial
 from skinnerlab.engine.variables import VariableDrawer, draw_duration
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.protocol.model import Protocol, Stage
-from skinnerlab.records import Record, StageRecord, TrialRecord
+from skinnerlab.records import Record, StageEnd, StageRecord, TrialRecord
 
 __all__ = ["Trainer", "accuracy"]
 
@@ -59,7 +59,7 @@ class Trainer:
         self.finished = False
         self.stages_completed = 0
         self.progress: _StageProgress | None = None
-        self._plans: dict[tuple, TrialPlan] = {}
+        self._plans: dict[tuple[int, tuple[tuple[str, str], ...], bool], TrialPlan] = {}
         self._reinforcer_names = {str(p): p for p in protocol.box.reinforcers}
         self._stage_effects_from = 0  # where this step's assignments by the stage in progress begin
 
@@ -125,7 +125,7 @@ class Trainer:
             records.append(self._end_stage(t, "steps", situation, assignments))
         return self._filtered(records, assignments)
 
-    def abort(self, t: int, reason: str) -> list[Record]:
+    def abort(self, t: int, reason: StageEnd) -> list[Record]:
         """End the run now (interrupted, out of steps): the open trial and stage get their records.
 
         ``t`` is the last step that ran; a trial or stage that was due to start after it (on the
@@ -216,7 +216,7 @@ class Trainer:
         progress = self.progress
         assert progress is not None
         stage, outcomes = progress.stage, progress.outcomes
-        reason = None
+        reason: StageEnd | None = None
         if stage.criterion is not None and len(outcomes) >= stage.criterion.window:
             recent = accuracy(outcomes[-stage.criterion.window :])
             if recent is not None and recent >= stage.criterion.accuracy:
@@ -240,7 +240,9 @@ class Trainer:
         steps = progress.stage.steps
         return steps is not None and progress.steps >= steps
 
-    def _end_stage(self, t: int, reason: str, situation: Situation, assignments: list[tuple[str, str]]) -> StageRecord:
+    def _end_stage(
+        self, t: int, reason: StageEnd, situation: Situation, assignments: list[tuple[str, str]]
+    ) -> StageRecord:
         progress = self.progress
         assert progress is not None
         record = self._stage_record(t, reason)
@@ -261,7 +263,7 @@ class Trainer:
             self._start_stage(following, t + 1, situation, assignments)
         return record
 
-    def _stage_record(self, t: int, reason: str) -> StageRecord:
+    def _stage_record(self, t: int, reason: StageEnd) -> StageRecord:
         progress = self.progress
         assert progress is not None
         outcomes = progress.outcomes

@@ -16,7 +16,7 @@ from skinnerlab.box.compile import CompiledEffect, Situation, Test, compile_cond
 from skinnerlab.engine.variables import draw_duration
 from skinnerlab.language.expression import Assign, Duration, Reference, substitute
 from skinnerlab.language.predicate import Predicate
-from skinnerlab.protocol.model import END, Phase, Trial
+from skinnerlab.protocol.model import END, ConditionalTransition, Outcome, Phase, Timeout, Transition, Trial
 
 __all__ = ["CompiledPhase", "CompiledTransition", "TrialPlan", "TrialRun"]
 
@@ -29,7 +29,7 @@ class CompiledTransition:
     guard: Test | None
     times: int
     effects: list[CompiledEffect]
-    outcome: str | None
+    outcome: Outcome | None
     choice: str | None
     next: str
 
@@ -57,7 +57,7 @@ class TrialPlan:
 
 
 def _effects(
-    effects: list[Assign], bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+    effects: list[Assign], bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset[str]]
 ) -> list[CompiledEffect]:
     compiled = (compile_effect(effect, bindings, flags, domains) for effect in effects)
     return [effect for effect in compiled if effect is not None]
@@ -68,11 +68,13 @@ def _choice(choice: str | None, bindings: Mapping[str, str]) -> str | None:
 
 
 def compile_trial(
-    trial: Trial, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset]
+    trial: Trial, bindings: Mapping[str, str], flags: Mapping[str, bool], domains: Mapping[str, frozenset[str]]
 ) -> TrialPlan:
     """Compile ``trial`` for one set of variable values and flags."""
 
-    def transition(event: Predicate | None, spec, guard: Test | None) -> CompiledTransition:
+    def transition(
+        event: Predicate | None, spec: Transition | ConditionalTransition | Timeout, guard: Test | None
+    ) -> CompiledTransition:
         return CompiledTransition(
             event,
             guard,
@@ -83,7 +85,7 @@ def compile_trial(
             spec.next,
         )
 
-    def guard_of(spec) -> Test | None:
+    def guard_of(spec: Transition | ConditionalTransition) -> Test | None:
         condition = getattr(spec, "guard", None)
         return None if condition is None else compile_condition(condition, bindings, flags, domains)
 
@@ -135,7 +137,7 @@ class TrialRun:
     steps_in_trial: int = 0
     timer: int | None = None
     counts: dict[Predicate, int] = field(default_factory=dict)
-    outcome: str | None = None
+    outcome: Outcome | None = None
     choice: str | None = None
 
     def enter(self, name: str, assignments: list[tuple[str, str]], situation: Situation) -> None:

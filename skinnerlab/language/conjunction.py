@@ -13,13 +13,14 @@ the same in every run.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from typing import Any
 
 from skinnerlab.language.term import Term
 
 __all__ = ["Conjunction"]
 
 
-class Conjunction(frozenset):
+class Conjunction(frozenset[Term]):
     """An immutable conjunction of distinct terms, hashable and cheap to compare."""
 
     __slots__ = ("_text", "terms")
@@ -65,7 +66,7 @@ class Conjunction(frozenset):
     def __copy__(self) -> Conjunction:
         return self
 
-    def __deepcopy__(self, memo: dict) -> Conjunction:
+    def __deepcopy__(self, memo: dict[int, Any]) -> Conjunction:
         return self
 
     def __str__(self) -> str:

@@ -13,7 +13,7 @@ whole numbers up to ``MAX_INTEGER`` (2**63 - 1); ``geometric(p)`` needs
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 from lark import Token, Transformer, v_args
 
@@ -232,24 +232,24 @@ EXPRESSION_GRAMMAR = Grammar(
 
 def parse_condition(text: str) -> Condition:
     """Parse a condition: ``AT(sw1-loc) & switch1 = extended``, ``not $correction``, ``always``."""
-    return EXPRESSION_GRAMMAR.parse(text, "condition")
+    return cast("Condition", EXPRESSION_GRAMMAR.parse(text, "condition"))
 
 
 def parse_effect(text: str) -> Assign:
     """Parse an effect: ``light := on``, ``$other := extended unless $correction``."""
-    return EXPRESSION_GRAMMAR.parse(text, "effect")
+    return cast("Assign", EXPRESSION_GRAMMAR.parse(text, "effect"))
 
 
 def parse_duration(text: str) -> Duration:
     """Parse a duration in steps: ``6``, ``uniform(9, 15)``, ``geometric(0.2)``, ``$delay``."""
-    return EXPRESSION_GRAMMAR.parse(text, "duration")
+    return cast("Duration", EXPRESSION_GRAMMAR.parse(text, "duration"))
 
 
 def parse_generator(text: str) -> Generator:
     """Parse a trial variable's rule: ``alternate(switch1, switch2)``, ``other($sample)``, ..."""
-    return EXPRESSION_GRAMMAR.parse(text, "generator")
+    return cast("Generator", EXPRESSION_GRAMMAR.parse(text, "generator"))
 
 
 def parse_pattern(text: str) -> Predicate:
     """Parse a predicate pattern: ``PRESS($sample)``, ``GOTO(*)``, ``SEE(light)``."""
-    return EXPRESSION_GRAMMAR.parse(text, "pattern")
+    return cast("Predicate", EXPRESSION_GRAMMAR.parse(text, "pattern"))

@@ -105,7 +105,9 @@ def _parsed_by(parse: Callable[[str], Any], what: str, numbers: bool = False) ->
     return PlainValidator(validate)
 
 
-def _field(parse: Callable[[str], Any], what: str, example: str, numbers: bool = False) -> tuple:
+def _field(
+    parse: Callable[[str], Any], what: str, example: str, numbers: bool = False
+) -> tuple[PlainValidator, PlainSerializer, WithJsonSchema]:
     return (
         _parsed_by(parse, what, numbers),
         PlainSerializer(str, return_type=str),

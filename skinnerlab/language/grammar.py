@@ -13,7 +13,7 @@ time and memory. A predictor's identifier is a whole number up to ``MAX_INTEGER`
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 from lark import Token, Transformer, v_args
 
@@ -101,22 +101,22 @@ class _ToValues(Transformer[Token, Any]):
 
 def parse_predictor(text: str) -> Predictor:
     """Parse ``[id:] CONSEQUENT ← term & ... [rate]``; raises PredictorSyntaxError."""
-    return PREDICTOR_GRAMMAR.parse(text, "predictor")
+    return cast("Predictor", PREDICTOR_GRAMMAR.parse(text, "predictor"))
 
 
 def parse_conjunction(text: str) -> Conjunction:
     """Parse ``term & term & ...``; raises PredictorSyntaxError."""
-    return PREDICTOR_GRAMMAR.parse(text, "conjunction")
+    return cast("Conjunction", PREDICTOR_GRAMMAR.parse(text, "conjunction"))
 
 
 def parse_term(text: str) -> Term:
     """Parse one temporal predicate, ``PRESS(switch1):past``; raises PredictorSyntaxError."""
-    return PREDICTOR_GRAMMAR.parse(text, "term")[0]
+    return cast("Term", PREDICTOR_GRAMMAR.parse(text, "term")[0])
 
 
 def parse_predicate(text: str) -> Predicate:
     """Parse one predicate, ``CAN(PRESS(bar))``; raises PredictorSyntaxError."""
-    return PREDICTOR_GRAMMAR.parse(text, "predicate")[0]
+    return cast("Predicate", PREDICTOR_GRAMMAR.parse(text, "predicate")[0])
 
 
 # --- wording lark's errors -------------------------------------------------------------------

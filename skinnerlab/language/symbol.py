@@ -69,7 +69,7 @@ class Symbol(int):
     def __copy__(self) -> Self:
         return self
 
-    def __deepcopy__(self, memo: dict) -> Self:
+    def __deepcopy__(self, memo: dict[int, Any]) -> Self:
         return self
 
     def _no_arithmetic(self, *_: Any) -> NoReturn:

@@ -17,10 +17,11 @@ Nothing here knows about protocols.
 from __future__ import annotations
 
 import re
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, cast
 
 import yaml
 from yaml.constructor import ConstructorError
+from yaml.error import Mark
 
 __all__ = ["MAX_DEPTH", "MAX_NODES", "TAG_PREFIX", "CoreSchemaLoader", "LimitError"]
 
@@ -57,6 +58,10 @@ class CoreSchemaLoader(yaml.SafeLoader):
         self._depth = 0  # collections open around the node being composed
         self._sizes: dict[int, int] = {}  # id(node) -> its size with aliases expanded, once complete
 
+    if TYPE_CHECKING:  # the stub leaves yaml.parser.Parser.peek_event unannotated
+
+        def peek_event(self) -> yaml.Event: ...
+
     def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
         event = self.peek_event()
         if isinstance(event, yaml.AliasEvent):
@@ -64,13 +69,13 @@ class CoreSchemaLoader(yaml.SafeLoader):
             size = self._sizes.get(id(node))
             if size is None:  # the anchored collection is still open: the alias is inside it
                 raise LimitError(
-                    None, None, f"the alias '*{event.anchor}' is inside the very node it names", event.start_mark
+                    None, None, f"the alias '*{event.anchor}' is inside the very node it names", _start(event)
                 )
             self._count(size, event, f"the alias '*{event.anchor}' ({size:,} nodes)")
             return node
         if isinstance(event, yaml.CollectionStartEvent) and self._depth >= MAX_DEPTH:
             message = f"nested too deeply: more than {MAX_DEPTH} lists and mappings inside each other (MAX_DEPTH)"
-            raise LimitError(None, None, message, event.start_mark)
+            raise LimitError(None, None, message, _start(event))
         self._count(1, event, "this node")
         before = self._expanded
         self._depth += 1
@@ -89,8 +94,13 @@ class CoreSchemaLoader(yaml.SafeLoader):
                 None,
                 f"the document is too large: with {what} it has more than {MAX_NODES:,} values, lists and "
                 "mappings, aliases counted at every use (MAX_NODES)",
-                event.start_mark,
+                _start(event),
             )
+
+
+def _start(event: yaml.Event) -> Mark | None:
+    """Where ``event`` starts (the pure-Python parser's marks; the stub admits the C parser's too)."""
+    return cast(Mark | None, event.start_mark)
 
 
 _RESOLVERS: list[tuple[str, str, str]] = [
@@ -163,4 +173,5 @@ for _tag, _constructor in [
     CoreSchemaLoader.add_constructor(TAG_PREFIX + _tag, _constructor)
 del _tag, _constructor
 # Timestamps, binary, sets, ordered maps and custom tags would not be plain data: refuse them.
-CoreSchemaLoader.add_constructor(None, yaml.SafeLoader.construct_undefined)
+# The stub bounds a constructor's loader to the Loader classes, which SafeConstructor (defining it) is not.
+CoreSchemaLoader.add_constructor(None, yaml.SafeLoader.construct_undefined)  # type: ignore[type-var]

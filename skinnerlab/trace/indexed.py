@@ -21,8 +21,9 @@ from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, TypeVar, overload
+from typing import IO, Any, TypeVar, cast, overload
 
+import zstandard  # the compression library mcap itself uses
 from mcap.opcode import Opcode
 from mcap.records import (
     Attachment,
@@ -59,11 +60,6 @@ from skinnerlab.trace.reader import (
 )
 from skinnerlab.trace.writer import NS_PER_STEP
 
-try:  # the compression library mcap itself uses
-    import zstandard
-except ImportError:  # pragma: no cover - mcap depends on zstandard
-    zstandard = None  # type: ignore[assignment]
-
 __all__ = [
     "CHECKED_BYTES",
     "MAX_CHUNK_BYTES",
@@ -89,6 +85,10 @@ then not noticed: ``read_trace`` checks every byte."""
 _MAX_HEADER_BYTES = 1024 * 1024
 """The largest header record believed: a header holds two short strings."""
 
+# Named tuples of exception classes, not ``except (*_DAMAGE, ...)``, which mypy cannot read.
+_DAMAGED_OR_UNREADABLE: tuple[type[BaseException], ...] = (*_DAMAGE, OSError)
+_NO_USABLE_INDEX: tuple[type[BaseException], ...] = (*_DAMAGE, DamagedTraceError)
+
 T = TypeVar("T")
 
 
@@ -111,7 +111,7 @@ class _File:
         self.size = size
         self.chunks_read = 0
         self._stream: IO[bytes] | None = None
-        self._decompressor = zstandard.ZstdDecompressor() if zstandard is not None else None
+        self._decompressor = zstandard.ZstdDecompressor()
 
     def read(self, offset: int, length: int) -> bytes:
         """``length`` bytes at ``offset``, all of them, or damage."""
@@ -158,7 +158,7 @@ class _File:
                 position = end
         except DamagedTraceError:
             raise
-        except (*_DAMAGE, OSError) as error:
+        except _DAMAGED_OR_UNREADABLE as error:
             raise DamagedTraceError(f"{self.path}: a chunk is damaged ({type(error).__name__})") from None
         return found
 
@@ -176,7 +176,7 @@ class _File:
         if size > MAX_CHUNK_BYTES:
             raise DamagedTraceError(f"{self.path}: a chunk claims {size} bytes, more than {MAX_CHUNK_BYTES}")
         body = data[name_end + 8 :]
-        if compression == b"zstd" and self._decompressor is not None:
+        if compression == b"zstd":
             raw = self._decompressor.decompress(body, max_output_size=size)
         elif compression == b"":
             raw = body
@@ -210,7 +210,7 @@ class Records(Sequence[R]):
         self._chunks = chunks
         self._channel = frozenset({channel})
         self._count = count
-        self._decode = _BY_TOPIC[kind.topic]
+        self._decode = cast("Callable[[bytes], R]", _BY_TOPIC[kind.topic])
         self._cache: dict[int, list[R]] = {}
         self.decoded = 0
         """How many chunks this sequence has decoded so far."""
@@ -226,7 +226,7 @@ class Records(Sequence[R]):
             messages.sort(key=lambda message: (message[1], message[2]))
             try:
                 with _gc_paused():
-                    records = [self._decode(payload) for _, _, _, payload in messages]  # type: ignore[misc]
+                    records = [self._decode(payload) for _, _, _, payload in messages]
             except ValueError:
                 raise DamagedTraceError(f"{self._file.path}: a record could not be decoded") from None
             if len(self._cache) >= self._CACHED:
@@ -388,7 +388,7 @@ def open_trace(path: Path | str) -> TraceLike:
     size = check_trace_file(path)
     try:
         trace = _open_indexed(path, size)
-    except (*_DAMAGE, DamagedTraceError):
+    except _NO_USABLE_INDEX:
         return read_trace(path)
     return trace
 
@@ -500,8 +500,8 @@ def _read_index(file: _File) -> IndexedTrace:
         assert isinstance(item, Metadata)
         metadata[item.name] = dict(item.metadata)
     attachments: dict[str, bytes] = {}
-    for index in attachment_indexes:
-        item = file.record(index.offset, index.length, Opcode.ATTACHMENT)
+    for entry in attachment_indexes:
+        item = file.record(entry.offset, entry.length, Opcode.ATTACHMENT)
         assert isinstance(item, Attachment)
         attachments[item.name] = item.data
     assert isinstance(header, Header)
@@ -541,7 +541,7 @@ def _read_index(file: _File) -> IndexedTrace:
     trace = IndexedTrace(
         path=path, metadata=metadata, attachments=attachments, steps=steps, trials=trials, library=header.library
     )
-    lists: dict[type[Record], list] = {
+    lists: dict[type[Record], list[Any]] = {
         StageRecord: trace.stages,
         PredictorRecord: trace.predictors,
         ReinforcerRecord: trace.reinforcers,
@@ -549,12 +549,12 @@ def _read_index(file: _File) -> IndexedTrace:
     topics = {channel.id: channel.topic for channel in channels.values()}
     with _gc_paused():
         for channel, _, _, payload in messages:
-            record = _BY_TOPIC[topics[channel]](payload)
-            kind = lists.get(type(record))
+            decoded = _BY_TOPIC[topics[channel]](payload)
+            kind = lists.get(type(decoded))
             if kind is not None:
-                kind.append(record)
-            else:
-                trace.run = record  # type: ignore[assignment]
+                kind.append(decoded)
+            else:  # the one eager kind without a list
+                trace.run = cast(RunRecord, decoded)
     found = Counter(message[0] for message in messages)
     if any(found[channel] != counts.get(channel, 0) for channel in eager):
         raise DamagedTraceError("message counts do not match the statistics")

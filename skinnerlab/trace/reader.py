@@ -18,6 +18,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, cast
 
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import McapError
@@ -43,6 +44,7 @@ from mcap.records import (
 )
 from mcap.stream_reader import breakup_chunk
 from pydantic import ValidationError
+from zstandard import ZstdError  # the compression library mcap itself uses; its errors are not McapErrors
 
 from skinnerlab.errors import TraceError
 from skinnerlab.records import (
@@ -56,11 +58,6 @@ from skinnerlab.records import (
     TrialRecord,
 )
 from skinnerlab.trace.layout import MAGIC
-
-try:  # the compression library mcap itself uses; its errors are not McapErrors
-    from zstandard import ZstdError
-except ImportError:  # pragma: no cover - mcap depends on zstandard
-    ZstdError = ValueError  # type: ignore[assignment,misc]
 
 __all__ = ["MAGIC", "Trace", "check_trace_file", "iter_records", "read_trace"]
 
@@ -139,7 +136,7 @@ def read_trace(path: Path | str) -> Trace:
     path = Path(path)
     scan, records, warnings = _load(path)
     trace = Trace(path=path, metadata=scan.metadata, attachments=scan.attachments, library=scan.library)
-    by_kind: dict[type[Record], list] = {
+    by_kind: dict[type[Record], list[Any]] = {
         StepRecord: trace.steps,
         TrialRecord: trace.trials,
         StageRecord: trace.stages,
@@ -194,7 +191,7 @@ def _load(path: Path) -> tuple[_Scan, list[Record], list[str]]:
             try:
                 records.append(decode(payload))
             except (ValidationError, ValueError):
-                undecodable[topic] += 1
+                undecodable[cast(str, topic)] += 1  # a topic: decode came from _BY_TOPIC
 
     warnings = []
     if scan.damage is not None:
