@@ -2,8 +2,9 @@
 
 :func:`open_trace` reads the footer, the summary, the metadata, the attachments and the event
 chunks (trials, stages, predictors, reinforcers, the run's end: see :mod:`skinnerlab.trace.layout`),
-and leaves the steps on disk: :class:`Steps` finds a range of steps, or a trial's, from the chunk
-indexes' times and decompresses only those chunks, so the time and memory a command takes do not
+and leaves the steps on disk: :class:`~skinnerlab.trace.stored_records.Steps` finds a range of
+steps, or a trial's, from the chunk indexes' times and decompresses only those chunks
+(:mod:`~skinnerlab.trace.chunks` reads them), so the time and memory a command takes do not
 grow with the length of the run. A file without a usable summary (truncated, damaged) is read
 whole by :func:`~skinnerlab.trace.reader.read_trace` instead, with its warnings; damage found later,
 in a chunk of steps, raises :class:`DamagedTraceError`, and :func:`with_trace` then does the same.
@@ -18,12 +19,11 @@ from __future__ import annotations
 import struct
 import zlib
 from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any, TypeVar, cast, overload
+from typing import Any, TypeVar, cast
 
-import zstandard  # the compression library mcap itself uses
 from mcap.opcode import Opcode
 from mcap.records import (
     Attachment,
@@ -46,6 +46,7 @@ from skinnerlab.records import (
     StepRecord,
     TrialRecord,
 )
+from skinnerlab.trace.chunks import MAX_CHUNK_BYTES, ChunkFile, ChunkRef
 from skinnerlab.trace.layout import MAGIC
 from skinnerlab.trace.reader import (
     _BY_TOPIC,
@@ -58,7 +59,7 @@ from skinnerlab.trace.reader import (
     check_trace_file,
     read_trace,
 )
-from skinnerlab.trace.writer import NS_PER_STEP
+from skinnerlab.trace.stored_records import Records, Steps
 
 __all__ = [
     "CHECKED_BYTES",
@@ -71,10 +72,6 @@ __all__ = [
     "with_trace",
 ]
 
-MAX_CHUNK_BYTES = 64 * 1024 * 1024
-"""The largest chunk (uncompressed) the lazy reader decompresses; skinnerlab writes 256 KiB chunks.
-A larger one is taken for damage, and the file is read by the tolerant reader instead."""
-
 CHECKED_BYTES = 16 * 1024 * 1024
 """A trace up to this size has its whole data section checked against its CRC when opened (a few
 milliseconds), so that damage even to its metadata is noticed; a larger one is checked chunk by chunk
@@ -85,263 +82,10 @@ then not noticed: ``read_trace`` checks every byte."""
 _MAX_HEADER_BYTES = 1024 * 1024
 """The largest header record believed: a header holds two short strings."""
 
-# Named tuples of exception classes, not ``except (*_DAMAGE, ...)``, which mypy cannot read.
-_DAMAGED_OR_UNREADABLE: tuple[type[BaseException], ...] = (*_DAMAGE, OSError)
+# A named tuple of exception classes, not ``except (*_DAMAGE, ...)``, which mypy cannot read.
 _NO_USABLE_INDEX: tuple[type[BaseException], ...] = (*_DAMAGE, DamagedTraceError)
 
 T = TypeVar("T")
-
-
-@dataclass(frozen=True)
-class _ChunkRef:
-    """Where one chunk is, what it spans and which channels it holds (from its ChunkIndex)."""
-
-    start: int
-    end: int
-    offset: int
-    length: int
-    channels: frozenset[int]
-
-
-class _File:
-    """Reads byte ranges and chunks of the trace file through one open handle, counting the chunks decompressed."""
-
-    def __init__(self, path: Path, size: int) -> None:
-        self.path = path
-        self.size = size
-        self.chunks_read = 0
-        self._stream: IO[bytes] | None = None
-        self._decompressor = zstandard.ZstdDecompressor()
-
-    def read(self, offset: int, length: int) -> bytes:
-        """``length`` bytes at ``offset``, all of them, or damage."""
-        if offset < 0 or length < 0 or offset + length > self.size:
-            raise DamagedTraceError(f"{self.path}: an index points past the end of the file")
-        if self._stream is None:
-            self._stream = self.path.open("rb")
-        self._stream.seek(offset)
-        data = self._stream.read(length)
-        if len(data) != length:
-            raise DamagedTraceError(f"{self.path}: the file is shorter than its index says")
-        return data
-
-    def close(self) -> None:
-        """Close the handle (reading again reopens it)."""
-        if self._stream is not None:
-            self._stream.close()
-            self._stream = None
-
-    def record(self, offset: int, length: int, opcode: int) -> object:
-        """The record of ``opcode`` that fills ``length`` bytes at ``offset``."""
-        data = self.read(offset, length)
-        if length < 9 or data[0] != opcode or struct.unpack_from("<Q", data, 1)[0] != length - 9:
-            raise DamagedTraceError(f"{self.path}: no record of opcode {opcode:#x} where the index says")
-        return _parse_record(opcode, data[9:])
-
-    def messages(self, ref: _ChunkRef, channels: frozenset[int]) -> list[tuple[int, int, int, bytes]]:
-        """``(channel, log_time, sequence, payload)`` of the chunk's messages on ``channels``, in chunk order."""
-        try:
-            raw = self._chunk_records(ref)
-            found = []
-            position, size = 0, len(raw)
-            while position < size:
-                opcode = raw[position]
-                (length,) = struct.unpack_from("<Q", raw, position + 1)
-                body = position + 9
-                end = body + length
-                if end > size:
-                    raise DamagedTraceError(f"{self.path}: a chunk's record runs past its end")
-                if opcode == Opcode.MESSAGE:
-                    channel, sequence, log_time = struct.unpack_from("<HIQ", raw, body)
-                    if channel in channels:
-                        found.append((channel, log_time, sequence, raw[body + 22 : end]))
-                position = end
-        except DamagedTraceError:
-            raise
-        except _DAMAGED_OR_UNREADABLE as error:
-            raise DamagedTraceError(f"{self.path}: a chunk is damaged ({type(error).__name__})") from None
-        return found
-
-    def _chunk_records(self, ref: _ChunkRef) -> bytes:
-        """The chunk's records, decompressed and checked against their CRC."""
-        data = self.read(ref.offset, ref.length)
-        if ref.length < _CHUNK_HEAD + 9 or data[0] != Opcode.CHUNK:
-            raise DamagedTraceError(f"{self.path}: no chunk where the index says")
-        _, _, size, crc, name_length = struct.unpack_from("<QQQII", data, 9)
-        name_end = 9 + _CHUNK_HEAD + name_length
-        compression = data[9 + _CHUNK_HEAD : name_end]
-        (records_length,) = struct.unpack_from("<Q", data, name_end)
-        if struct.unpack_from("<Q", data, 1)[0] != ref.length - 9 or name_end + 8 + records_length != ref.length:
-            raise DamagedTraceError(f"{self.path}: a chunk's length does not match its index")
-        if size > MAX_CHUNK_BYTES:
-            raise DamagedTraceError(f"{self.path}: a chunk claims {size} bytes, more than {MAX_CHUNK_BYTES}")
-        body = data[name_end + 8 :]
-        if compression == b"zstd":
-            raw = self._decompressor.decompress(body, max_output_size=size)
-        elif compression == b"":
-            raw = body
-        else:  # lz4 or unknown: mcap's own reader handles it, on the tolerant path
-            raise DamagedTraceError(f"{self.path}: chunk compression {compression!r}")
-        if len(raw) != size or (crc and zlib.crc32(raw) != crc):
-            raise DamagedTraceError(f"{self.path}: a chunk failed its CRC")
-        self.chunks_read += 1
-        return raw
-
-
-_CHUNK_HEAD = 8 + 8 + 8 + 4 + 4
-"""A chunk's fixed fields before the compression's name: start, end, size, CRC, name length."""
-
-R = TypeVar("R", bound=Record)
-
-
-class Records(Sequence[R]):
-    """The records of one channel, left on disk: a sequence that decodes a chunk only when a record in it is wanted.
-
-    ``t`` grows along the sequence (the writer refuses records that go back in time), so
-    :meth:`between` and :meth:`last_between` read only the chunks that can hold the steps asked
-    for; iterating reads every chunk once, one at a time, so memory stays bounded by a chunk.
-    """
-
-    _CACHED = 8
-    """How many chunks' decoded records are kept."""
-
-    def __init__(self, file: _File, chunks: list[_ChunkRef], channel: int, count: int, kind: type[R]) -> None:
-        self._file = file
-        self._chunks = chunks
-        self._channel = frozenset({channel})
-        self._count = count
-        self._decode = cast("Callable[[bytes], R]", _BY_TOPIC[kind.topic])
-        self._cache: dict[int, list[R]] = {}
-        self.decoded = 0
-        """How many chunks this sequence has decoded so far."""
-
-    def __len__(self) -> int:
-        return self._count
-
-    def _chunk(self, number: int) -> list[R]:
-        """Every record of chunk ``number`` on the channel, decoded; the last few chunks are kept."""
-        records = self._cache.get(number)
-        if records is None:
-            messages = self._file.messages(self._chunks[number], self._channel)
-            messages.sort(key=lambda message: (message[1], message[2]))
-            try:
-                with _gc_paused():
-                    records = [self._decode(payload) for _, _, _, payload in messages]
-            except ValueError:
-                raise DamagedTraceError(f"{self._file.path}: a record could not be decoded") from None
-            if len(self._cache) >= self._CACHED:
-                self._cache.pop(next(iter(self._cache)))
-            self._cache[number] = records
-            self.decoded += 1
-        return records
-
-    @overload
-    def __getitem__(self, index: int) -> R: ...
-
-    @overload
-    def __getitem__(self, index: slice) -> list[R]: ...
-
-    def __getitem__(self, index: int | slice) -> R | list[R]:
-        if isinstance(index, slice):
-            return list(self)[index]
-        if not -self._count <= index < self._count:
-            raise IndexError("record index out of range")
-        if index < 0:
-            for number in reversed(range(len(self._chunks))):
-                records = self._chunk(number)
-                if -index <= len(records):
-                    return records[index]
-                index += len(records)
-        else:
-            for number in range(len(self._chunks)):
-                records = self._chunk(number)
-                if index < len(records):
-                    return records[index]
-                index -= len(records)
-        raise DamagedTraceError(f"{self._file.path}: fewer records in the chunks than the statistics say")
-
-    def __iter__(self) -> Iterator[R]:
-        for number in range(len(self._chunks)):
-            yield from self._chunk(number)
-
-    def _overlapping(self, first: int, last: int) -> range:
-        """The chunks holding records whose t may fall in [first, last]."""
-        low, high = first * NS_PER_STEP, last * NS_PER_STEP
-        numbers = [n for n, ref in enumerate(self._chunks) if ref.start <= high and ref.end >= low]
-        return range(numbers[0], numbers[-1] + 1) if numbers else range(0)
-
-    def between(self, first: int, last: int) -> list[R]:
-        """The records with ``first <= t <= last``, reading only the chunks that hold them."""
-        return [
-            record for n in self._overlapping(first, last) for record in self._chunk(n) if first <= record.t <= last
-        ]
-
-    def iter_between(self, first: int, last: int) -> Iterator[R]:
-        """The records with ``first <= t <= last``, one chunk at a time (for long stretches)."""
-        for number in self._overlapping(first, last):
-            for record in self._chunk(number):
-                if first <= record.t <= last:
-                    yield record
-
-    def last_between(self, first: int, last: int, count: int, keep: Callable[[R], bool]) -> list[R]:
-        """The last ``count`` records with ``first <= t <= last`` for which ``keep`` holds, in order,
-        reading chunks backwards from ``last`` only until there are enough."""
-        found: list[R] = []
-        for number in reversed(self._overlapping(first, last)):
-            found[:0] = [record for record in self._chunk(number) if first <= record.t <= last and keep(record)]
-            if len(found) >= count:
-                break
-        return found[-count:] if count else []
-
-    def find(self, key: Callable[[R], int], value: int) -> R | None:
-        """The first record whose ``key`` is ``value``, for a key that never decreases along the
-        records (a trial's number): a binary search over the chunks, then a look in one or two."""
-        low, high = 0, len(self._chunks)
-        while low < high:  # the first chunk whose last record's key reaches value
-            middle = (low + high) // 2
-            records = self._chunk(middle)
-            if records and key(records[-1]) < value:
-                low = middle + 1
-            else:
-                high = middle
-        for number in range(low, min(low + 2, len(self._chunks))):
-            for record in self._chunk(number):
-                if key(record) == value:
-                    return record
-                if key(record) > value:
-                    return None
-        return None
-
-    @property
-    def chunks_read(self) -> int:
-        """How many chunks of the file have been decompressed so far (of steps and events alike)."""
-        return self._file.chunks_read
-
-
-class Steps(Records[StepRecord]):
-    """The trace's steps, left on disk (see :class:`Records`), and the steps of a trial."""
-
-    def __init__(self, file: _File, chunks: list[_ChunkRef], channel: int, count: int) -> None:
-        super().__init__(file, chunks, channel, count, StepRecord)
-
-    def of_trial(self, trial: int, *, around: tuple[int, int] | None = None) -> list[StepRecord]:
-        """The steps of trial ``trial`` (with the inter-trial steps before it).
-
-        ``around`` is where they should be, ``(first, last)`` steps (from the trial's record); the
-        search reads the chunks there and goes on into the neighbours while the trial goes on. With
-        no hint every chunk is read, one at a time.
-        """
-        if not self._chunks:
-            return []
-        numbers = self._overlapping(*around) if around is not None else range(0)
-        if not numbers:
-            return [step for step in self if step.trial == trial]
-        low, high = numbers.start, numbers.stop - 1
-        while low > 0 and self._chunk(low) and self._chunk(low)[0].trial == trial:
-            low -= 1
-        while high < len(self._chunks) - 1 and self._chunk(high) and self._chunk(high)[-1].trial == trial:
-            high += 1
-        return [step for n in range(low, high + 1) for step in self._chunk(n) if step.trial == trial]
 
 
 @dataclass
@@ -423,7 +167,7 @@ _EAGER = frozenset(cls.topic for cls in (StageRecord, PredictorRecord, Reinforce
 
 def _open_indexed(path: Path, size: int) -> IndexedTrace:
     """Read the summary, metadata, attachments and events; raise one of ``_DAMAGE`` or DamagedTraceError if off."""
-    file = _File(path, size)
+    file = ChunkFile(path, size)
     try:
         return _read_index(file)
     except BaseException:
@@ -431,7 +175,7 @@ def _open_indexed(path: Path, size: int) -> IndexedTrace:
         raise
 
 
-def _check_data_crc(file: _File, summary_start: int) -> None:
+def _check_data_crc(file: ChunkFile, summary_start: int) -> None:
     """Check the data section against the CRC in its DataEnd record (zero: none was written)."""
     data_end = summary_start - _DATA_END_SIZE
     record = file.read(data_end, _DATA_END_SIZE)
@@ -445,7 +189,7 @@ def _check_data_crc(file: _File, summary_start: int) -> None:
         raise DamagedTraceError("data section CRC mismatch")
 
 
-def _read_index(file: _File) -> IndexedTrace:
+def _read_index(file: ChunkFile) -> IndexedTrace:
     """The work of :func:`_open_indexed`."""
     path, size = file.path, file.size
     footer_start = size - len(MAGIC) - _FOOTER_SIZE
@@ -512,7 +256,7 @@ def _read_index(file: _File) -> IndexedTrace:
     step_channel = by_topic.get(StepRecord.topic, 0)
     refs = sorted(
         (
-            _ChunkRef(
+            ChunkRef(
                 index.message_start_time,
                 index.message_end_time,
                 index.chunk_start_offset,
