@@ -33,6 +33,7 @@ __all__ = [
     "Simple",
     "Time",
     "TimeSchedule",
+    "Unit",
     "to_steps",
 ]
 
