@@ -157,3 +157,27 @@ def summary_command(
     if protocol is not None and figures["protocol"] != protocol:
         raise TraceError(f"{path} is a trace of protocol '{figures['protocol'] or '?'}', not '{protocol}'")
     print(json.dumps(figures, indent=2) if as_json else summary_table(figures))
+
+
+@trace_app.command("export")
+@reports_errors
+def export_command(
+    path: Annotated[Path, typer.Argument(metavar="RUN.mcap", help="The trace.", show_default=False)],
+    kind: Annotated[
+        str, typer.Option("--format", metavar="csv|parquet", help="CSV, or Parquet (needs pyarrow).")
+    ] = "csv",
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", metavar="DIR", help="The directory of the tables (default: RUN.tables/)."),
+    ] = None,
+    force: Annotated[bool, typer.Option("--force", help="Replace an earlier export in DIR.")] = False,
+) -> None:
+    """Write the trace as tidy tables (steps, trials, stages, responses) for pandas and R."""
+    from skinnerlab.errors import SkinnerlabError, did_you_mean
+    from skinnerlab.trace.export import FORMATS, export_trace
+
+    if kind not in FORMATS:
+        raise SkinnerlabError(f"unknown format '{kind}'; expected csv or parquet" + did_you_mean(kind, FORMATS))
+    directory = out if out is not None else path.with_name(path.stem + ".tables")
+    written = _compute(path, lambda trace: export_trace(trace, directory, format=kind, force=force))
+    print(f"tables: {directory}   ({', '.join(item.name for item in written[:-1])})")
