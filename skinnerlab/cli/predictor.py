@@ -16,23 +16,6 @@ predictor_app = typer.Typer(
 app.add_typer(predictor_app, name="predictor")
 
 
-def _stdin_lines() -> list[tuple[str, str]]:
-    """``(source, text)`` per predictor line on stdin, skipping blank and ``#`` comment lines.
-
-    A line such as ``# 3: RECEIVE(water) ← HEAR(pump)`` is the paper's numbered listing (§2.3),
-    not a comment: ``#`` followed by a number and ``:`` starts a predictor.
-    """
-    lines = []
-    for number, line in enumerate(sys.stdin.read().splitlines(), start=1):
-        stripped = line.strip()
-        if not stripped:
-            continue
-        if stripped.startswith("#") and not stripped[1:].lstrip().partition(":")[0].strip().isdigit():
-            continue
-        lines.append((f"<stdin>:{number}", line))
-    return lines
-
-
 @predictor_app.command("fmt")
 def fmt(
     texts: Annotated[
@@ -46,12 +29,27 @@ def fmt(
     ascii: Annotated[bool, typer.Option("--ascii", help="Print the arrow as '<-' instead of '←'.")] = False,
 ) -> None:
     """Print each predictor in canonical form; exit 1 if any does not parse."""
+    from skinnerlab.cli.stdin_lines import MAX_STDIN_CHARACTERS, TOO_LONG, TOO_MUCH, notation_lines
     from skinnerlab.errors import PredictorSyntaxError
     from skinnerlab.language import parse_predictor  # lark loads only when a predictor is parsed
+    from skinnerlab.language.limits import MAX_TEXT_LENGTH
 
-    sources = [(f"argument {index}", text) for index, text in enumerate(texts, start=1)] if texts else _stdin_lines()
+    sources = (
+        ((f"argument {index}", text) for index, text in enumerate(texts, start=1))
+        if texts
+        else ((f"<stdin>:{number}", text) for number, text in notation_lines(sys.stdin, MAX_TEXT_LENGTH))
+    )
     failures = 0
     for source, text in sources:
+        if text is TOO_LONG:
+            failures += 1
+            print(f"{source}: the line is longer than {MAX_TEXT_LENGTH:,} characters; skipped", file=sys.stderr)
+            continue
+        if text is TOO_MUCH:
+            failures += 1
+            print(f"<stdin>: more than {MAX_STDIN_CHARACTERS:,} characters; the rest is not read", file=sys.stderr)
+            break
+        assert isinstance(text, str)
         try:
             predictor = parse_predictor(text)
         except PredictorSyntaxError as error:

@@ -183,3 +183,30 @@ def test_python_dash_m_skinnerlab(arguments: list[str], code: int, stdout: str, 
     assert stdout in done.stdout
     assert done.stderr.startswith(stderr_start)
     assert "Traceback" not in done.stderr
+
+
+def test_an_over_long_stdin_line_is_skipped_and_reading_goes_on(runner: CliRunner) -> None:
+    text = "A" * 30_000 + "\nSEE(light) <- PRESS(bar)\n"
+    result = runner.invoke(app, ["predictor", "fmt"], input=text)
+    assert result.exit_code == 1
+    assert result.stdout == "SEE(light) ← PRESS(bar)\n"
+    assert result.stderr == "<stdin>:1: the line is longer than 10,000 characters; skipped\n"
+
+
+def test_endless_stdin_is_read_only_up_to_its_limit() -> None:
+    """``predictor fmt < /dev/zero``: the real device, which never ends and never breaks a line."""
+    import subprocess
+    import sys
+
+    with open("/dev/zero", "rb") as zeros:
+        done = subprocess.run(
+            [sys.executable, "-m", "skinnerlab", "predictor", "fmt"],
+            stdin=zeros,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+    assert done.returncode == 1
+    assert "<stdin>:1: the line is longer than 10,000 characters; skipped" in done.stderr
+    assert "<stdin>: more than 5,242,880 characters; the rest is not read" in done.stderr
+    assert "Traceback" not in done.stderr
