@@ -7,6 +7,7 @@ chunks however long the run. :class:`Steps` adds a trial's steps.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from typing import TypeVar, cast, overload
 
@@ -151,21 +152,33 @@ class Steps(Records[StepRecord]):
     def __init__(self, file: ChunkFile, chunks: list[ChunkRef], channel: int, count: int) -> None:
         super().__init__(file, chunks, channel, count, StepRecord)
 
-    def of_trial(self, trial: int, *, around: tuple[int, int] | None = None) -> list[StepRecord]:
-        """The steps of trial ``trial`` (with the inter-trial steps before it).
+    def of_trial(
+        self, trial: int, *, around: tuple[int, int] | None = None, last: int | None = None
+    ) -> list[StepRecord]:
+        """The steps of trial ``trial`` (with the inter-trial steps before it); only its ``last`` ones if given.
 
         ``around`` is where they should be, ``(first, last)`` steps (from the trial's record); the
-        search reads the chunks there and goes on into the neighbours while the trial goes on. With
-        no hint every chunk is read, one at a time.
+        search reads the chunks there and goes on into the neighbours while the trial goes on,
+        backwards from its end, so with ``last`` it reads only the chunks that hold those steps
+        however long the trial (a free-operant session is one). With no hint every chunk is read,
+        one at a time.
         """
         if not self._chunks:
             return []
         numbers = self._overlapping(*around) if around is not None else range(0)
         if not numbers:
-            return [step for step in self if step.trial == trial]
+            kept: deque[StepRecord] = deque(maxlen=last)
+            kept.extend(step for step in self if step.trial == trial)
+            return list(kept)
         low, high = numbers.start, numbers.stop - 1
-        while low > 0 and self._chunk(low) and self._chunk(low)[0].trial == trial:
-            low -= 1
         while high < len(self._chunks) - 1 and self._chunk(high) and self._chunk(high)[-1].trial == trial:
             high += 1
-        return [step for n in range(low, high + 1) for step in self._chunk(n) if step.trial == trial]
+        found: list[StepRecord] = []
+        for number in range(high, -1, -1):
+            records = self._chunk(number)
+            found[:0] = [step for step in records if step.trial == trial]
+            if last is not None and len(found) >= last:
+                return found[-last:]
+            if number <= low and not (records and records[0].trial == trial):  # the trial began in this chunk
+                break
+        return found

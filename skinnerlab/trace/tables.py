@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from skinnerlab.trace.indexed import TraceLike as Trace
 
 __all__ = [
+    "MAX_VIEW_STEPS",
     "accuracy",
     "figure5",
     "figure6",
@@ -37,11 +38,24 @@ LAST_TRIALS = 20
 """``accuracy_last_20`` looks at this many of a stage's last trials."""
 
 
+MAX_VIEW_STEPS = 1_000
+"""The most steps a view prints: of a longer trial (a free-operant session is one trial) its last
+ones, with a note; a longer range of steps is refused (``trace export`` writes every step)."""
+
+
 def select_steps(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None) -> list[StepRecord]:
     """The steps of one trial (with the inter-trial steps before it), or of an inclusive range of steps.
 
-    With neither, the last trial that ended (or, before any did, the trial in progress).
+    With neither, the last trial that ended (or, before any did, the trial in progress). At most
+    :data:`MAX_VIEW_STEPS`: a longer trial gives its last ones, a longer range is an error.
     """
+    return _view_steps(trace, trial=trial, steps=steps)[0]
+
+
+def _view_steps(
+    trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None
+) -> tuple[list[StepRecord], bool]:
+    """:func:`select_steps`, and whether the trial had more steps than are shown."""
     if trial is not None and steps is not None:
         raise TraceError("give a trial or a range of steps, not both")
     if not trace.steps:
@@ -50,19 +64,25 @@ def select_steps(trace: Trace, *, trial: int | None = None, steps: tuple[int, in
         first, last = steps
         if first > last:
             raise TraceError(f"the range of steps {first}:{last} is empty (the first step comes after the last)")
+        held = min(last, trace.steps[-1].t) - max(first, trace.steps[0].t) + 1  # the steps the trace has there
+        if held > MAX_VIEW_STEPS:
+            raise TraceError(
+                f"the range {first}:{last} holds {held:,} steps; a view shows at most "
+                f"{MAX_VIEW_STEPS:,} (ask for a shorter range, or write every step with 'skinnerlab trace export')"
+            )
         chosen = _steps_between(trace, first, last)
         if not chosen:
             raise TraceError(
                 f"no steps in {first}:{last}: the trace has steps {trace.steps[0].t} to {trace.steps[-1].t}"
             )
-        return chosen
+        return chosen, False
     if trial is None:
         trial = trace.trials[-1].trial if trace.trials else trace.steps[-1].trial
-    chosen = _steps_of_trial(trace, trial)
+    chosen = _steps_of_trial(trace, trial, MAX_VIEW_STEPS + 1)
     if not chosen:
         numbers = [step.trial for step in trace.steps] if isinstance(trace.steps, list) else _trial_span(trace)
         raise TraceError(f"no trial {trial} in this trace: its trials run from {min(numbers)} to {max(numbers)}")
-    return chosen
+    return chosen[-MAX_VIEW_STEPS:], len(chosen) > MAX_VIEW_STEPS
 
 
 def _steps_between(trace: Trace, first: int, last: int) -> list[StepRecord]:
@@ -72,20 +92,21 @@ def _steps_between(trace: Trace, first: int, last: int) -> list[StepRecord]:
     return trace.steps.between(first, last)
 
 
-def _steps_of_trial(trace: Trace, trial: int) -> list[StepRecord]:
-    """The steps of one trial: through the index when the trace has one, near where its trial records say."""
+def _steps_of_trial(trace: Trace, trial: int, last: int) -> list[StepRecord]:
+    """The last ``last`` steps of one trial: through the index when the trace has one, near where its
+    trial records say, reading only the chunks that hold them."""
     if isinstance(trace.steps, list):
-        return [step for step in trace.steps if step.trial == trial]
+        return [step for step in trace.steps if step.trial == trial][-last:]
     record = trace.trials[-1] if trace.trials and trace.trials[-1].trial == trial else None
     if record is None:
         record = trace.trials.find(lambda record: record.trial, trial)
     if record is not None:  # the search goes on before its start while the trial does (the interval before it)
-        return trace.steps.of_trial(trial, around=(record.start, record.t))
-    last = trace.steps[-1]
-    if last.trial == trial:  # the trial in progress when the trace ended
-        return trace.steps.of_trial(trial, around=(last.t, last.t))
-    if trace.steps[0].trial <= trial < last.trial:  # no record of it ended: look everywhere
-        return trace.steps.of_trial(trial)
+        return trace.steps.of_trial(trial, around=(record.start, record.t), last=last)
+    final = trace.steps[-1]
+    if final.trial == trial:  # the trial in progress when the trace ended
+        return trace.steps.of_trial(trial, around=(final.t, final.t), last=last)
+    if trace.steps[0].trial <= trial < final.trial:  # no record of it ended: look everywhere
+        return trace.steps.of_trial(trial, last=last)
     return []
 
 
@@ -124,8 +145,14 @@ def step_line(step: StepRecord) -> str:
 def figure5(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None) -> str:
     """The paper's Figure 5: one line per step, and under it the devices not in their initial state."""
     initial = initial_devices(trace)
+    chosen, cut = _view_steps(trace, trial=trial, steps=steps)
     lines = []
-    for step in select_steps(trace, trial=trial, steps=steps):
+    if cut:
+        lines.append(
+            f"(trial {chosen[0].trial} is longer than {MAX_VIEW_STEPS:,} steps: its last {MAX_VIEW_STEPS:,} follow;"
+            " --steps A:B shows others)"
+        )
+    for step in chosen:
         lines.append(step_line(step))
         changed = [f"{name}: {state}" for name, state in step.devices.items() if initial.get(name) != state]
         if changed:

@@ -470,3 +470,22 @@ def test_flipped_bytes_through_the_index_never_raise_anything_but_trace_error(
             assert result == expected  # damage is never read silently
         outcomes["same" if result == expected else "other"] += 1
     assert outcomes["same"] > outcomes["error"]
+
+
+def test_a_trial_longer_than_a_view_shows_its_last_steps_reading_only_their_chunks(tmp_path: Path) -> None:
+    """A free-operant session is one long trial: the view gives its last MAX_VIEW_STEPS steps, with a note."""
+    from skinnerlab.trace.tables import MAX_VIEW_STEPS, figure5, select_steps
+
+    out = tmp_path / "superstition.mcap"
+    protocol = Path(__file__).resolve().parents[2] / "protocols" / "superstition.yaml"
+    run_protocol(protocol, seed=1, subject="random", out=out)
+    whole = read_trace(out)
+    assert len({step.trial for step in whole.steps}) == 1 and len(whole.steps) > 2 * MAX_VIEW_STEPS
+    trace = open_trace(out)
+    shown = select_steps(trace)
+    assert shown == whole.steps[-MAX_VIEW_STEPS:]
+    assert trace.chunks_read < len(trace.steps._chunks)  # not every chunk was read
+    assert figure5(trace).startswith(f"(trial 1 is longer than {MAX_VIEW_STEPS:,} steps: its last")
+    with pytest.raises(TraceError, match=f"holds {MAX_VIEW_STEPS + 1:,} steps; a view shows at most"):
+        select_steps(trace, steps=(0, MAX_VIEW_STEPS))
+    assert len(select_steps(trace, steps=(whole.steps[-1].t - 10, whole.steps[-1].t + 10**9))) == 11
