@@ -385,7 +385,7 @@ class VariableInterval(_IntervalState):
 class RandomInterval(ScheduleState):
     """RI t: at every step without a reinforcer waiting, one is set up with probability 1/t (Millenson
     1963's constant-probability interval); the next response collects it. With a limited hold it
-    waits ``hold`` steps, the setting-up step included."""
+    waits ``hold`` steps, the setting-up step included; the step it is withdrawn may set one up anew."""
 
     __slots__ = ("_hold", "_rng", "_t", "held", "set_up")
 
@@ -408,8 +408,7 @@ class RandomInterval(ScheduleState):
             self.held += 1
             if self._hold is not None and self.held > self._hold:
                 self.set_up = False
-                return False
-        elif self._t <= 1 or self._rng.randrange(self._t) == 0:
+        if not self.set_up and (self._t <= 1 or self._rng.randrange(self._t) == 0):
             self.set_up = True
             self.held = 1
         if response is not None and self.set_up:
