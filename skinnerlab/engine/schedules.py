@@ -33,6 +33,8 @@ Where the literature leaves a choice, the choice made here (each documented at i
   Mult in order, Mix at random (uniformly, the same component possibly again); a component's
   machine pauses while another is in force and resumes where it was.
 - Chain and Tand links start afresh when entered; BO, if given, separates successive links too.
+  Starting afresh never skips a value of a progression (a machine that just reinforced is fresh),
+  and a PR keeps its place in its series: only its own reinforcers move it on.
 - Conc: a changeover is a response on another operandum than the previous response's; a response
   within COD steps of the changeover (the changeover response included) is not passed to its
   component (it neither counts toward a ratio nor collects a set-up reinforcer, which waits).
@@ -172,7 +174,10 @@ class ScheduleState:
         raise NotImplementedError
 
     def restart(self) -> None:
-        """Begin afresh: counters and timers as at the start, the next requirement drawn."""
+        """Start the requirement over (a compound entering or resetting this component): counters and
+        timers to zero, a variable schedule's next value drawn, unless nothing has happened since the
+        last draw (a machine that has just reinforced is already fresh: no value of a progression is
+        skipped). A progressive ratio keeps its place in the series."""
         raise NotImplementedError
 
 
@@ -209,11 +214,17 @@ class _RatioState(ScheduleState):
     def _next_ratio(self) -> int:
         raise NotImplementedError
 
+    def _again(self) -> int:
+        """The ratio when the requirement starts over without a reinforcer: a new one by default."""
+        return self._next_ratio()
+
     def restart(self) -> None:
-        """Count from 0 toward a newly drawn ratio."""
+        """Count from 0 again (toward a newly drawn ratio), unless fresh already."""
+        if self.count == 0 and self.elapsed == 0:
+            return
         self.count = 0
         self.elapsed = 0
-        self.ratio = self._next_ratio()
+        self.ratio = self._again()
 
     def _reinforced(self) -> None:
         """What follows a reinforcer: the next ratio."""
@@ -245,7 +256,7 @@ class FixedRatio(_RatioState):
     def __init__(self, n: int, hold: int | None = None) -> None:
         super().__init__(hold)
         self._n = n
-        self.restart()
+        self.ratio = n
 
     def _next_ratio(self) -> int:
         return self._n
@@ -260,7 +271,7 @@ class VariableRatio(_RatioState):
     def __init__(self, draw: _Draw, hold: int | None = None) -> None:
         super().__init__(hold)
         self._draw = draw
-        self.restart()
+        self.ratio = draw.draw()
 
     def _next_ratio(self) -> int:
         return self._draw.draw()
@@ -283,14 +294,11 @@ class ProgressiveRatio(_RatioState):
         self.position = 0
         self.completed = 0
         self.idle = 0
-        self.restart()
+        self.ratio = self._next_ratio()
 
-    def restart(self) -> None:
-        """Back to the first ratio of the series."""
-        self.position = 0
-        self.completed = 0
-        self.idle = 0
-        super().restart()
+    def _again(self) -> int:
+        """The same ratio: only a reinforcer moves a progressive ratio on."""
+        return self.ratio
 
     def _next_ratio(self) -> int:
         self.position += 1
@@ -347,7 +355,9 @@ class _IntervalState(ScheduleState):
         self.interval = draw.draw()
 
     def restart(self) -> None:
-        """Time a newly drawn interval from now."""
+        """Time a newly drawn interval from now, unless fresh already."""
+        if self.elapsed == 0:
+            return
         self.elapsed = 0
         self.interval = self._draw.draw()
 
@@ -433,7 +443,9 @@ class _TimeState(ScheduleState):
         self.interval = draw.draw()
 
     def restart(self) -> None:
-        """Time a newly drawn interval from now."""
+        """Time a newly drawn interval from now, unless fresh already."""
+        if self.elapsed == 0:
+            return
         self.elapsed = 0
         self.interval = self._draw.draw()
 

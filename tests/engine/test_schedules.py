@@ -437,3 +437,36 @@ def test_time_schedules_and_differential_schedules_need_a_step() -> None:
 def test_an_unknown_way_of_drawing_is_refused() -> None:
     with pytest.raises(ValueError, match="'fleshler-hoffman' or 'exponential'"):
         start(Continuous(), step=SECOND, rng=random.Random(0), variable="uniform")  # type: ignore[arg-type]
+
+
+def test_a_chain_uses_every_interval_of_its_links_progression() -> None:
+    # Chain(CRF, VI10s) with a progression of 2 ({3, 17}), responding at every step: link 0 takes one
+    # step, then the VI link its drawn interval, timed from its entry. Entering the link does not draw
+    # again, so the intervals are the progression's, cycle after cycle, in the shuffled order.
+    expected_rng = random.Random(13)
+    cycle, intervals = [3, 17], []
+    for _ in range(2):
+        expected_rng.shuffle(cycle)
+        intervals += cycle
+    times, now = [], 0
+    for interval in intervals:
+        now += 1 + interval
+        times.append(now)
+    chain = Compound("Chain", (Continuous(), Interval("VI", t(10))))
+    assert run(chain, responses_at(range(1, 45)), 44, seed=13, progression=2) == times
+
+
+def test_a_pr_link_keeps_its_place_in_the_series() -> None:
+    # Chain(PR(linear, 1, 1), CRF), responding at every step: PR 1 at 1, CRF at 2; PR 2 at 3-4, CRF at
+    # 5; PR 3 at 6-8, CRF at 9
+    chain = Compound("Chain", (Progressive("linear", 1, 1), Continuous()))
+    assert run(chain, responses_at(range(1, 10)), 9) == [2, 5, 9]
+
+
+def test_alt_restarts_the_component_that_did_not_complete() -> None:
+    # Alt(FR3, FI4), responses 1, 2, 4: FR done at 4, FI (elapsed 4) too: one reinforcer.
+    assert run(Compound("Alt", (Ratio("FR", 3), Interval("FI", t(4)))), responses_at([1, 2, 4]), 6) == [4]
+    # Alt(FR3, FI5), responses 1, 2, 3, 5, 8: FR done at 3, the FI restarts there; at 5 it has run 2
+    # steps (5 without the restart: it would reinforce); at 8, 5: reinforced (the FR counts 2).
+    alt = Compound("Alt", (Ratio("FR", 3), Interval("FI", t(5))))
+    assert run(alt, responses_at([1, 2, 3, 5, 8]), 9) == [3, 8]
