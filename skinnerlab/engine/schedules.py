@@ -4,7 +4,9 @@ simulation step with what the subject did, answering whether a reinforcer comes 
 :func:`start` builds the machine of a :mod:`skinnerlab.language.schedule` value; ``state.step(response)``
 advances it one step, where ``response`` is the operandum that was responded to at that step (``0``
 for a schedule of one operandum; for ``Conc``, the index of the component whose operandum it was) or
-``None``. No I/O; every random draw comes from the ``rng`` the caller passes.
+``None``. Other compounds pass the response on unchanged (a ``Conc`` link of a Chain reads it as its
+operandum); a ``Conc`` passes ``0`` to the component responded to. No I/O; every random draw comes
+from the ``rng`` the caller passes.
 
 Timing, the same for every machine. The machine starts at step 0; the k-th call of ``step`` is step k.
 "Elapsed" counts the steps since the start or the last reinforcer, the current one included: FI3

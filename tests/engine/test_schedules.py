@@ -470,3 +470,10 @@ def test_alt_restarts_the_component_that_did_not_complete() -> None:
     # steps (5 without the restart: it would reinforce); at 8, 5: reinforced (the FR counts 2).
     alt = Compound("Alt", (Ratio("FR", 3), Interval("FI", t(5))))
     assert run(alt, responses_at([1, 2, 3, 5, 8]), 9) == [3, 8]
+
+
+def test_a_conc_link_reads_the_operandum_passed_on_by_its_chain() -> None:
+    # Chain(CRF, Conc(FR1, EXT)): 1 any response ends link 0; 2 on operandum 1 (EXT): nothing; 3 on
+    # operandum 0 (FR1): reinforced
+    chain = Compound("Chain", (Continuous(), Compound("Conc", (Ratio("FR", 1), Extinction()))))
+    assert run(chain, {1: 1, 2: 1, 3: 0}, 4) == [3]
