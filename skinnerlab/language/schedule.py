@@ -33,20 +33,40 @@ __all__ = [
     "Simple",
     "Time",
     "TimeSchedule",
+    "Unit",
     "to_steps",
 ]
 
 Unit = Literal["ms", "s", "min"]
+"""The units a schedule's time may be written in."""
 UNITS: dict[str, Fraction] = {"ms": Fraction(1, 1000), "s": Fraction(1), "min": Fraction(60)}
 """Seconds in each unit a schedule's time may be written in (a number without a unit is in seconds)."""
 
 
 def _number(value: Fraction) -> str:
-    """A time's number as written: a whole number, or a decimal fraction (``2.5``)."""
+    """A time's number as written: a whole number, or the exact decimal fraction (``2.5``, ``0.001``).
+
+    A number that no decimal writes exactly (a third) prints as ``1/3``, which no schedule text
+    holds: such a time comes from code, never from parsing.
+    """
     if value.denominator == 1:
         return str(value.numerator)
-    decimal = f"{float(value):.6f}".rstrip("0")
-    return decimal if Fraction(decimal) == value else f"{value.numerator}/{value.denominator}"
+    rest, twos, fives = value.denominator, 0, 0
+    while rest % 2 == 0:
+        rest, twos = rest // 2, twos + 1
+    while rest % 5 == 0:
+        rest, fives = rest // 5, fives + 1
+    if rest != 1:  # not a terminating decimal
+        return f"{value.numerator}/{value.denominator}"
+    places = max(twos, fives)
+    digits = str((abs(value) * 10**places).numerator).rjust(places + 1, "0")
+    return f"{'-' if value < 0 else ''}{digits[:-places]}.{digits[-places:]}"
+
+
+def _positive(time: Time, what: str) -> None:
+    """Refuse a zero ``time`` for ``what``: a zero interval, hold or time schedule is degenerate."""
+    if time.seconds == 0:
+        raise ValueError(f"{what} must be longer than 0, not {time}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -106,6 +126,9 @@ class Interval:
     kind: Literal["FI", "VI", "RI"]
     time: Time
 
+    def __post_init__(self) -> None:
+        _positive(self.time, f"the interval of {self.kind}")
+
     def __str__(self) -> str:
         return f"{self.kind}{self.time}"
 
@@ -116,6 +139,9 @@ class TimeSchedule:
 
     kind: Literal["FT", "VT", "RT"]
     time: Time
+
+    def __post_init__(self) -> None:
+        _positive(self.time, f"the time of {self.kind}")
 
     def __str__(self) -> str:
         return f"{self.kind}{self.time}"
@@ -128,6 +154,9 @@ class Differential:
 
     kind: Literal["DRL", "DRH", "DRO"]
     time: Time
+
+    def __post_init__(self) -> None:
+        _positive(self.time, f"the time of {self.kind}")
 
     def __str__(self) -> str:
         return f"{self.kind}{self.time}"
@@ -146,6 +175,8 @@ class Progressive:
     def __post_init__(self) -> None:
         if self.start < 1 or self.increment < 0:
             raise ValueError(f"PR needs start >= 1 and increment >= 0, not {self.start}, {self.increment}")
+        if self.series == "exponential" and self.increment != 1:
+            raise ValueError("the exponential series (Richardson & Roberts 1996) has no increment")
 
     def __str__(self) -> str:
         if self.series == "exponential":
@@ -163,6 +194,11 @@ class LimitedHold:
 
     schedule: Simple
     hold: Time
+
+    def __post_init__(self) -> None:
+        if isinstance(self.schedule, LimitedHold | Compound | SecondOrder):
+            raise ValueError(f"LH applies to a simple schedule, not to {self.schedule}")
+        _positive(self.hold, "the limited hold")
 
     def __str__(self) -> str:
         return f"{self.schedule} LH{self.hold}"
@@ -207,6 +243,10 @@ class SecondOrder:
 
     outer: Ratio | Interval | Progressive
     unit: Schedule
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.outer, Ratio | Interval | Progressive):
+            raise ValueError(f"a second-order schedule counts with a ratio, interval or PR, not {self.outer}")
 
     def __str__(self) -> str:
         return f"{self.outer}({self.unit})"
