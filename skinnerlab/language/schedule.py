@@ -4,7 +4,9 @@ The field writes a contingency as a schedule: ``FR5`` (every fifth response), ``
 response after a variable interval averaging a minute), ``Conc(VI30s, VI60s, COD=2s)`` (two at once,
 with a changeover delay), ``FR5(FI30s)`` (second order). These values are the syntax only, with
 exact times; what a schedule does step by step (its counters and timers) is the engine's
-(:mod:`skinnerlab.engine.schedules`), and ``grammars/schedule.lark`` parses the text into them.
+(:mod:`skinnerlab.engine.schedules`, to come), and
+:func:`~skinnerlab.language.schedule_grammar.parse_schedule` (``grammars/schedule.lark``) parses the
+text into them.
 
 Times are exact (:class:`fractions.Fraction` seconds) and keep the unit they were written in, for
 printing: ``VI3000ms`` prints as written and equals ``VI3s``. :func:`to_steps` turns a time into a

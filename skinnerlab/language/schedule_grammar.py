@@ -51,7 +51,7 @@ __all__ = ["MAX_DECIMALS", "SCHEDULE_GRAMMAR", "parse_schedule"]
 #: The most decimal places a time may have (a nanosecond, in seconds): enough for any step length.
 MAX_DECIMALS = 9
 
-#: Every schedule name, in the order a "did you mean" lists them.
+#: The simple schedules' names, in the order a "did you mean" lists them (the compounds' follow).
 SIMPLE_NAMES = ("CRF", "EXT", "FR", "VR", "RR", "FI", "VI", "RI", "FT", "VT", "RT", "DRL", "DRH", "DRO", "PR")
 _RATIOS = frozenset({"FR", "VR", "RR", "PR"})
 _NAMES = (*SIMPLE_NAMES, *COMPOUND_KINDS)
@@ -163,10 +163,13 @@ def _distance(a: str, b: str) -> int:
 
 
 def _suggestion(word: str, candidates: list[str], suffix: str = "") -> str:
-    """``"; did you mean 'FR5', 'FI5' or 'FT5'?"``: the candidates one edit away (two for longer words)."""
+    """``"; did you mean 'FR5', 'FI5' or 'FT5'?"``: the candidates one edit away (two for longer words),
+    or else the abbreviation of a word written out (``Concurrent``: 'Conc'; ``Extinction``: 'EXT')."""
     folded = word.upper()
     reach = 1 if len(word) <= 3 else 2
     close = [c for c in candidates if _distance(folded, c.upper()) <= reach][:3]
+    if not close:
+        close = [c for c in candidates if len(c) >= 3 and folded.startswith(c.upper())][:1]
     if not close:
         return ""
     quoted = [f"'{c}{suffix}'" for c in close]
@@ -294,8 +297,11 @@ class _ToValues(Transformer[Token, Any]):
                 raise TextFaultError.at(keyword.name, f"unknown keyword '{keyword.name}' for {kind}; {expected}{hint}")
             what, owners = _COMPOUND_KEYWORDS[key]
             if kind not in owners:
-                reason = "belongs to Conc" if key == "COD" else "separates successive components, which"
-                message = f"{key} {reason}, not to {kind}" if key == "COD" else f"{key} {reason} {kind} does not have"
+                message = (
+                    f"COD belongs to Conc, not to {kind}"
+                    if key == "COD"
+                    else f"BO separates successive components, which {kind} does not have"
+                )
                 raise TextFaultError.at(keyword.name, message)
             times[key] = _time(keyword.value, what, positive=False)
         schedule = Compound(
