@@ -36,6 +36,7 @@ _GROUPS: dict[str, dict[str, str]] = {
             "parse_predicate",
             "parse_predictor",
             "parse_term",
+            "parse_schedule",
         ),
         "skinnerlab.language",
     ),
@@ -45,6 +46,7 @@ _GROUPS: dict[str, dict[str, str]] = {
             "NotationError",
             "PredictorSyntaxError",
             "ExpressionSyntaxError",
+            "ScheduleSyntaxError",
             "ProtocolError",
             "TraceError",
         ),
@@ -75,11 +77,14 @@ __all__ = [  # noqa: RUF022 -- grouped as in _GROUPS, not sorted
     "parse_predicate",
     "parse_predictor",
     "parse_term",
+    # schedules of reinforcement (Ferster-Skinner notation)
+    "parse_schedule",
     # errors
     "ExpressionSyntaxError",
     "NotationError",
     "PredictorSyntaxError",
     "ProtocolError",
+    "ScheduleSyntaxError",
     "SkinnerlabError",
     "TraceError",
 ]
@@ -91,6 +96,7 @@ if TYPE_CHECKING:
         NotationError,
         PredictorSyntaxError,
         ProtocolError,
+        ScheduleSyntaxError,
         SkinnerlabError,
         TraceError,
     )
@@ -105,6 +111,7 @@ if TYPE_CHECKING:
         parse_predictor,
         parse_term,
     )
+    from skinnerlab.language.schedule_grammar import parse_schedule
     from skinnerlab.protocol import LoadedProtocol, load_protocol
     from skinnerlab.run import run_protocol
     from skinnerlab.trace import open_trace, read_trace, summary

@@ -37,7 +37,7 @@ def fmt(
     sources = (
         ((f"argument {index}", text) for index, text in enumerate(texts, start=1))
         if texts
-        else ((f"<stdin>:{number}", text) for number, text in notation_lines(sys.stdin, MAX_TEXT_LENGTH))
+        else ((f"<stdin>:{number}", text) for number, text in notation_lines(sys.stdin, MAX_TEXT_LENGTH, numbered=True))
     )
     failures = 0
     for source, text in sources:

@@ -16,16 +16,6 @@ schedule_app = typer.Typer(
 app.add_typer(schedule_app, name="schedule")
 
 
-def _stdin_lines() -> list[tuple[int, str]]:
-    """``(line number, text)`` per schedule on stdin, skipping blank lines and ``#`` comment lines."""
-    lines = []
-    for number, line in enumerate(sys.stdin.read().splitlines(), start=1):
-        stripped = line.strip()
-        if stripped and not stripped.startswith("#"):
-            lines.append((number, line))
-    return lines
-
-
 @schedule_app.command("fmt")
 def fmt(
     texts: Annotated[
@@ -38,15 +28,30 @@ def fmt(
     ] = None,
 ) -> None:
     """Print each schedule in canonical form, one a line; exit 1 if any does not parse."""
+    from skinnerlab.cli.stdin_lines import MAX_STDIN_CHARACTERS, TOO_LONG, TOO_MUCH, notation_lines
     from skinnerlab.errors import ScheduleSyntaxError
+    from skinnerlab.language.limits import MAX_TEXT_LENGTH
     from skinnerlab.language.schedule_grammar import parse_schedule  # lark loads only when a schedule is parsed
 
-    if texts:
-        sources = [(f"argument {index}", 0, text) for index, text in enumerate(texts, start=1)]
-    else:
-        sources = [("<stdin>", number - 1, text) for number, text in _stdin_lines()]
+    sources = (
+        ((f"argument {index}", 0, text) for index, text in enumerate(texts, start=1))
+        if texts
+        else (("<stdin>", number - 1, text) for number, text in notation_lines(sys.stdin, MAX_TEXT_LENGTH))
+    )
     failures = 0
     for where, lines_before, text in sources:
+        if text is TOO_LONG:
+            failures += 1
+            print(
+                f"{where}:{lines_before + 1}: the line is longer than {MAX_TEXT_LENGTH:,} characters; skipped",
+                file=sys.stderr,
+            )
+            continue
+        if text is TOO_MUCH:
+            failures += 1
+            print(f"{where}: more than {MAX_STDIN_CHARACTERS:,} characters; the rest is not read", file=sys.stderr)
+            break
+        assert isinstance(text, str)
         try:
             schedule = parse_schedule(text)
         except ScheduleSyntaxError as error:

@@ -23,11 +23,11 @@ TOO_MUCH = object()
 """What :func:`notation_lines` yields, last, when stdin holds more than :data:`MAX_STDIN_CHARACTERS`."""
 
 
-def notation_lines(stream: TextIO, limit: int) -> Iterator[tuple[int, str | object]]:
-    """``(line number, text)`` for each line that is not blank or a ``#`` comment, or ``TOO_LONG``.
+def notation_lines(stream: TextIO, limit: int, *, numbered: bool = False) -> Iterator[tuple[int, str | object]]:
+    """``(line number, text)`` for each line that is not blank or a ``#`` comment, or ``TOO_LONG``/``TOO_MUCH``.
 
-    A line such as ``# 3: RECEIVE(water) ← HEAR(pump)`` is the paper's numbered listing (§2.3),
-    not a comment: ``#`` followed by a number and ``:`` starts a predictor.
+    With ``numbered``, a line such as ``# 3: RECEIVE(water) ← HEAR(pump)`` is the paper's numbered
+    listing of predictors (§2.3), not a comment: ``#`` followed by a number and ``:`` starts one.
     """
     number, read = 0, 0
     while True:
@@ -50,6 +50,7 @@ def notation_lines(stream: TextIO, limit: int) -> Iterator[tuple[int, str | obje
         stripped = text.strip()
         if not stripped:
             continue
-        if stripped.startswith("#") and not stripped[1:].lstrip().partition(":")[0].strip().isdigit():
+        listing = numbered and stripped[1:].lstrip().partition(":")[0].strip().isdigit()
+        if stripped.startswith("#") and not listing:
             continue
         yield number, text

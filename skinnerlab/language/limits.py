@@ -1,4 +1,4 @@
-"""The documented limits of the predictor and expression languages, checked before any parsing.
+"""The documented limits of the predictor, expression and schedule languages, checked before any parsing.
 
 Hostile text must cost time and memory linear in its length, bounded by these limits, and fail
 with a located :class:`~skinnerlab.errors.NotationError` (the notation's own: a

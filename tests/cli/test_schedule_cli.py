@@ -137,3 +137,22 @@ def test_python_dash_m_skinnerlab_schedule_fmt() -> None:
     assert done.stdout == "Alt(FR10, FI5min)\n"
     assert done.stderr.startswith("argument 2:1:4: the interval of FI cannot be negative, not -5s\n")
     assert "Traceback" not in done.stderr
+
+
+def test_endless_stdin_is_read_only_up_to_its_limit() -> None:
+    """``schedule fmt < /dev/zero``: the real device, which never ends and never breaks a line."""
+    import subprocess
+    import sys
+
+    with open("/dev/zero", "rb") as zeros:
+        done = subprocess.run(
+            [sys.executable, "-m", "skinnerlab", "schedule", "fmt"],
+            stdin=zeros,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+    assert done.returncode == 1
+    assert "<stdin>:1: the line is longer than 10,000 characters; skipped" in done.stderr
+    assert "<stdin>: more than 5,242,880 characters; the rest is not read" in done.stderr
+    assert "Traceback" not in done.stderr

@@ -54,7 +54,10 @@ def _heavy(loaded: list[str], allowed: tuple[str, ...] = ()) -> list[str]:
     return sorted(name for name in loaded if within(name, HEAVY) and not within(name, allowed))
 
 
-@pytest.mark.parametrize("arguments", [[], ["--version"], ["--help"], ["run", "--help"], ["plot", "merit", "--help"]])
+@pytest.mark.parametrize(
+    "arguments",
+    [[], ["--version"], ["--help"], ["run", "--help"], ["plot", "merit", "--help"], ["schedule", "fmt", "--help"]],
+)
 def test_the_command_tree_imports_nothing_heavy(arguments: list[str]) -> None:
     probe = PROBE.format(arguments=[arguments] if arguments else [])
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
