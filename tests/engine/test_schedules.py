@@ -429,9 +429,12 @@ def test_a_time_that_is_not_a_whole_number_of_steps_is_a_worded_error() -> None:
 
 
 def test_time_schedules_and_differential_schedules_need_a_step() -> None:
-    for schedule in (TimeSchedule("FT", t(0)), Differential("DRO", t(0)), TimeSchedule("RT", t(0))):
-        with pytest.raises(ValueError, match="at least 1 step"):
-            start(schedule, step=SECOND, rng=random.Random(0))
+    # A zero time is refused by the value itself; a time shorter than a step does not divide into steps.
+    for kind, build in (("FT", TimeSchedule), ("DRO", Differential), ("RT", TimeSchedule)):
+        with pytest.raises(ValueError, match="must be longer than 0"):
+            build(kind, t(0))  # type: ignore[arg-type]
+        with pytest.raises(ValueError, match="not a whole number of steps"):
+            start(build(kind, t(1)), step=t(2), rng=random.Random(0))  # type: ignore[arg-type]
 
 
 def test_an_unknown_way_of_drawing_is_refused() -> None:
