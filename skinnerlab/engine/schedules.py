@@ -49,6 +49,7 @@ Where the literature leaves a choice, the choice made here (each documented at i
 from __future__ import annotations
 
 import random
+from abc import ABC, abstractmethod
 from typing import Literal
 
 from skinnerlab.engine.schedule_intervals import (
@@ -111,14 +112,14 @@ Variable = Literal["fleshler-hoffman", "exponential"]
 geometric (discrete exponential) values."""
 
 
-class _Draw:
+class _Draw(ABC):
     """The values of a schedule: fixed, or drawn from a progression or a geometric distribution."""
 
     __slots__ = ()
 
+    @abstractmethod
     def draw(self) -> int:
         """The next value."""
-        raise NotImplementedError
 
 
 class _Fixed(_Draw):
@@ -160,7 +161,7 @@ class _FromGeometric(_Draw):
         return self._geometric.draw()
 
 
-class ScheduleState:
+class ScheduleState(ABC):
     """The running state of one schedule: :meth:`step` once per simulation step; :meth:`restart` to
     begin afresh, as at :func:`start`."""
 
@@ -170,17 +171,17 @@ class ScheduleState:
         self.component = 0
         self.changed = False
 
+    @abstractmethod
     def step(self, response: int | None) -> bool:
         """Advance one step; ``response`` is the operandum responded to (0 unless Conc) or None.
         True when a reinforcer is delivered at this step."""
-        raise NotImplementedError
 
+    @abstractmethod
     def restart(self) -> None:
         """Start the requirement over (a compound entering or resetting this component): counters and
         timers to zero, a variable schedule's next value drawn, unless nothing has happened since the
         last draw (a machine that has just reinforced is already fresh: no value of a progression is
         skipped). A progressive ratio keeps its place in the series."""
-        raise NotImplementedError
 
 
 # --- ratio schedules ----------------------------------------------------------------------------
@@ -199,7 +200,7 @@ class ExtinctionState(ScheduleState):
         """Nothing to reset."""
 
 
-class _RatioState(ScheduleState):
+class _RatioState(ScheduleState, ABC):
     """Reinforces the response that completes the current ratio; with a limited hold, the ratio must
     be completed within ``hold`` steps of the previous reinforcer (or of the hold's last expiry), else
     the count starts again, the expiring step being the first of the new window."""
@@ -213,8 +214,8 @@ class _RatioState(ScheduleState):
         self.elapsed = 0
         self.ratio = 0
 
-    def _next_ratio(self) -> int:
-        raise NotImplementedError
+    @abstractmethod
+    def _next_ratio(self) -> int: ...
 
     def _again(self) -> int:
         """The ratio when the requirement starts over without a reinforcer: a new one by default."""
