@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from typing import Annotated
 
 import typer
@@ -29,35 +28,12 @@ def fmt(
     ascii: Annotated[bool, typer.Option("--ascii", help="Print the arrow as '<-' instead of '←'.")] = False,
 ) -> None:
     """Print each predictor in canonical form; exit 1 if any does not parse."""
-    from skinnerlab.cli.stdin_lines import MAX_STDIN_CHARACTERS, TOO_LONG, TOO_MUCH, notation_lines
-    from skinnerlab.errors import PredictorSyntaxError
+    from skinnerlab.cli.notation import format_texts
     from skinnerlab.language import parse_predictor  # lark loads only when a predictor is parsed
     from skinnerlab.language.limits import MAX_TEXT_LENGTH
 
-    sources = (
-        ((f"argument {index}", text) for index, text in enumerate(texts, start=1))
-        if texts
-        else ((f"<stdin>:{number}", text) for number, text in notation_lines(sys.stdin, MAX_TEXT_LENGTH, numbered=True))
-    )
-    failures = 0
-    for source, text in sources:
-        if text is TOO_LONG:
-            failures += 1
-            print(f"{source}: the line is longer than {MAX_TEXT_LENGTH:,} characters; skipped", file=sys.stderr)
-            continue
-        if text is TOO_MUCH:
-            failures += 1
-            print(f"<stdin>: more than {MAX_STDIN_CHARACTERS:,} characters; the rest is not read", file=sys.stderr)
-            break
-        assert isinstance(text, str)
-        try:
-            predictor = parse_predictor(text)
-        except PredictorSyntaxError as error:
-            failures += 1
-            line = error.line + (int(source.rsplit(":", 1)[1]) - 1 if source.startswith("<stdin>") else 0)
-            where = "<stdin>" if source.startswith("<stdin>") else source
-            print(f"{where}:{line}:{error.column}: {error.message}\n{error.context()}", file=sys.stderr)
-            continue
-        print(predictor.text(ascii=ascii))
-    if failures:
+    def shown(text: str) -> str:
+        return parse_predictor(text).text(ascii=ascii)
+
+    if format_texts(texts, shown, limit=MAX_TEXT_LENGTH, numbered=True):
         raise typer.Exit(1)

@@ -1,6 +1,7 @@
-"""Reading texts of a notation (predictors, schedules) one per line from stdin, in bounded memory.
+"""Formatting texts of a notation (predictors, schedules): ``predictor fmt`` and ``schedule fmt``.
 
-``skinnerlab predictor fmt`` and ``schedule fmt`` read stdin when given no text. A line is read up to
+Both print each text in canonical form and report each fault at its place; both read stdin, one
+text per line, when given no text. A line is read up to
 the languages' length limit and no further, so a file without line breaks costs bounded memory: an
 over-long line is reported and the rest of it skipped, and reading goes on; and reading stops after
 :data:`MAX_STDIN_CHARACTERS`, so ``< /dev/zero`` ends at once instead of running forever.
@@ -8,10 +9,13 @@ over-long line is reported and the rest of it skipped, and reading goes on; and 
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import sys
+from collections.abc import Callable, Iterator
 from typing import TextIO
 
-__all__ = ["MAX_STDIN_CHARACTERS", "TOO_LONG", "TOO_MUCH", "notation_lines"]
+from skinnerlab.errors import NotationError
+
+__all__ = ["MAX_STDIN_CHARACTERS", "TOO_LONG", "TOO_MUCH", "format_texts", "notation_lines"]
 
 MAX_STDIN_CHARACTERS = 5 * 1024 * 1024
 """The most stdin that is read (as much as a protocol file may hold); past it, reading stops."""
@@ -54,3 +58,34 @@ def notation_lines(stream: TextIO, limit: int, *, numbered: bool = False) -> Ite
         if stripped.startswith("#") and not listing:
             continue
         yield number, text
+
+
+def format_texts(texts: list[str] | None, parse: Callable[[str], str], *, limit: int, numbered: bool = False) -> int:
+    """Print ``parse(text)`` for each text (or each stdin line when there are none); the faults on stderr,
+    as ``argument N:LINE:COL`` or ``<stdin>:LINE:COL`` with the caret. Returns how many failed."""
+    sources: Iterator[tuple[str, int, str | object]] = (
+        ((f"argument {index}", 0, text) for index, text in enumerate(texts, start=1))
+        if texts
+        else (("<stdin>", number - 1, text) for number, text in notation_lines(sys.stdin, limit, numbered=numbered))
+    )
+    failures = 0
+    for where, lines_before, text in sources:
+        if text is TOO_MUCH:
+            print(f"{where}: more than {MAX_STDIN_CHARACTERS:,} characters; the rest is not read", file=sys.stderr)
+            return failures + 1
+        failures += 1
+        if text is TOO_LONG:
+            print(f"{where}:{lines_before + 1}: the line is longer than {limit:,} characters; skipped", file=sys.stderr)
+            continue
+        assert isinstance(text, str)
+        try:
+            shown = parse(text)
+        except NotationError as error:
+            print(
+                f"{where}:{error.line + lines_before}:{error.column}: {error.message}\n{error.context()}",
+                file=sys.stderr,
+            )
+            continue
+        failures -= 1
+        print(shown)
+    return failures
