@@ -130,7 +130,7 @@ def test_protocol_error_str_is_one_file_line_col_message_per_line() -> None:
     ]
 
 
-def test_load_model_returns_the_model_and_the_document() -> None:
+def test_parse_model_returns_the_model_and_the_document() -> None:
     text = "name: b\nlight: {color: red}\ninputs:\n  - {kind: lever, name: bar}\nlights: {on: {color: x}}\n"
     box, document = parse_model(text, "b.yaml", Box)
     assert isinstance(box.inputs[0], Lever)
