@@ -50,7 +50,7 @@ from __future__ import annotations
 
 import random
 from abc import ABC, abstractmethod
-from typing import Literal
+from typing import Literal, Protocol
 
 from skinnerlab.engine.schedule_intervals import (
     DEFAULT_PROGRESSION,
@@ -112,17 +112,17 @@ Variable = Literal["fleshler-hoffman", "exponential"]
 geometric (discrete exponential) values."""
 
 
-class _Draw(ABC):
-    """The values of a schedule: fixed, or drawn from a progression or a geometric distribution."""
+class _Draw(Protocol):
+    """The values of a schedule: fixed (:class:`_Fixed`), from a Fleshler–Hoffman progression
+    (:class:`~skinnerlab.engine.schedule_intervals.Progression`) or geometric
+    (:class:`~skinnerlab.engine.schedule_intervals.GeometricDraw`)."""
 
-    __slots__ = ()
-
-    @abstractmethod
     def draw(self) -> int:
         """The next value."""
+        ...
 
 
-class _Fixed(_Draw):
+class _Fixed:
     """Always the same value (FR, FI, FT)."""
 
     __slots__ = ("_value",)
@@ -133,32 +133,6 @@ class _Fixed(_Draw):
     def draw(self) -> int:
         """The value."""
         return self._value
-
-
-class _FromProgression(_Draw):
-    """Values of a Fleshler–Hoffman progression without replacement."""
-
-    __slots__ = ("_progression",)
-
-    def __init__(self, progression: Progression) -> None:
-        self._progression = progression
-
-    def draw(self) -> int:
-        """The progression's next value."""
-        return self._progression.draw()
-
-
-class _FromGeometric(_Draw):
-    """Geometric values (the discrete exponential)."""
-
-    __slots__ = ("_geometric",)
-
-    def __init__(self, geometric: GeometricDraw) -> None:
-        self._geometric = geometric
-
-    def draw(self) -> int:
-        """A geometric draw, at least 1 (unless the mean is 0)."""
-        return self._geometric.draw()
 
 
 class ScheduleState(ABC):
@@ -852,8 +826,8 @@ class _Builder:
     def variable(self, mean: int) -> _Draw:
         """The draw of a variable schedule with this mean."""
         if self._variable == "exponential":
-            return _FromGeometric(GeometricDraw(mean, self._rng))
-        return _FromProgression(Progression(fleshler_hoffman(mean, self._count), self._rng))
+            return GeometricDraw(mean, self._rng)
+        return Progression(fleshler_hoffman(mean, self._count), self._rng)
 
     def simple(self, schedule: Simple, hold: int | None) -> ScheduleState:
         """The machine of a simple schedule, with a limited hold of ``hold`` steps if not None."""
