@@ -16,6 +16,7 @@ import yaml
 from skinnerlab.errors import Problem
 from skinnerlab.protocol.scalar_positions import scalar_position
 from skinnerlab.protocol.textfile import LINE_BREAK
+from skinnerlab.protocol.yaml_loader import distinct_nodes
 
 __all__ = ["continuation_lines", "look_alike_cause", "look_alike_indentation", "look_alike_separators"]
 
@@ -53,18 +54,8 @@ def look_alike_indentation(text: str, filename: str) -> list[Problem]:
 def continuation_lines(root: yaml.Node) -> set[int]:
     """The 1-based lines that continue a scalar begun on an earlier line (block, quoted or plain)."""
     lines: set[int] = set()
-    seen: set[int] = set()
-    stack = [root]
-    while stack:
-        node = stack.pop()
-        if id(node) in seen:
-            continue
-        seen.add(id(node))
-        if isinstance(node, yaml.SequenceNode):
-            stack.extend(node.value)
-        elif isinstance(node, yaml.MappingNode):
-            stack.extend(child for pair in node.value for child in pair)
-        elif node.end_mark.line > node.start_mark.line:
+    for node in distinct_nodes(root):
+        if isinstance(node, yaml.ScalarNode) and node.end_mark.line > node.start_mark.line:
             last = node.end_mark.line + (1 if node.end_mark.column > 0 else 0)
             lines.update(range(node.start_mark.line + 2, last + 1))
     return lines
@@ -95,24 +86,17 @@ def look_alike_separators(root: yaml.Node, filename: str) -> Iterator[Problem]:
     """A problem at each look-alike of a space where YAML needs a real one, in plain (unquoted)
     scalars: anywhere in a key (a key is a name), and after a ':' or a leading '-' in a value
     (``color:\u00a0red`` is one string to YAML, not a key and its value)."""
-    seen: set[int] = set()
-    stack = [root]
-    while stack:
-        node = stack.pop()
-        if id(node) in seen:
-            continue
-        seen.add(id(node))
+    checked: set[int] = set()
+    for node in distinct_nodes(root):
         if isinstance(node, yaml.SequenceNode):
-            stack.extend(node.value)
             scalars = [(item, False) for item in node.value]
         elif isinstance(node, yaml.MappingNode):
-            stack.extend(value for _key, value in node.value)
             scalars = [pair for key, value in node.value for pair in ((key, True), (value, False))]
         else:
             continue
         for scalar, is_key in scalars:
-            if isinstance(scalar, yaml.ScalarNode) and scalar.style is None and id(scalar) not in seen:
-                seen.add(id(scalar))
+            if isinstance(scalar, yaml.ScalarNode) and scalar.style is None and id(scalar) not in checked:
+                checked.add(id(scalar))
                 problem = _look_alike_in(scalar, is_key, filename)
                 if problem is not None:
                     yield problem

@@ -27,7 +27,7 @@ from skinnerlab.protocol.look_alike_spaces import (
 )
 from skinnerlab.protocol.scalar_positions import mark_position
 from skinnerlab.protocol.textfile import MAX_FILE_BYTES, text_position
-from skinnerlab.protocol.yaml_loader import TAG_PREFIX, CoreSchemaLoader, LimitError
+from skinnerlab.protocol.yaml_loader import TAG_PREFIX, CoreSchemaLoader, LimitError, distinct_nodes
 from skinnerlab.protocol.yaml_syntax import syntax_problem
 
 __all__ = ["Loc", "YamlDocument", "parse_yaml"]
@@ -182,30 +182,17 @@ def parse_yaml(text: str, filename: str) -> YamlDocument:
 
 def _duplicate_keys(loader: CoreSchemaLoader, root: yaml.Node, filename: str) -> Iterator[Problem]:
     """A problem at the second (third, ...) occurrence of every key repeated in any mapping."""
-    seen_nodes: set[int] = set()
-    stack = [root]
-    while stack:
-        node = stack.pop()
-        if id(node) in seen_nodes:  # an alias: already checked, and may be recursive
+    for node in distinct_nodes(root):
+        if not isinstance(node, yaml.MappingNode):
             continue
-        seen_nodes.add(id(node))
-        if isinstance(node, yaml.SequenceNode):
-            stack.extend(reversed(node.value))
-        elif isinstance(node, yaml.MappingNode):
-            first: dict[Any, yaml.Node] = {}
-            for key, value in node.value:
-                stack.append(value)
-                if not isinstance(key, yaml.ScalarNode) or key.tag == TAG_PREFIX + "merge":
-                    continue
-                identity = loader.construct_object(key)
-                if identity in first:
-                    line, column = mark_position(key.start_mark)
-                    earlier = first[identity].start_mark.line + 1
-                    yield Problem(
-                        filename,
-                        line,
-                        column,
-                        f"duplicate key '{key.value}' (first defined at line {earlier})",
-                    )
-                else:
-                    first[identity] = key
+        first: dict[Any, yaml.Node] = {}
+        for key, _value in node.value:
+            if not isinstance(key, yaml.ScalarNode) or key.tag == TAG_PREFIX + "merge":
+                continue
+            identity = loader.construct_object(key)
+            if identity in first:
+                line, column = mark_position(key.start_mark)
+                earlier = first[identity].start_mark.line + 1
+                yield Problem(filename, line, column, f"duplicate key '{key.value}' (first defined at line {earlier})")
+            else:
+                first[identity] = key

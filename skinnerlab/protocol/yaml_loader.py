@@ -17,13 +17,14 @@ Nothing here knows about protocols.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any, ClassVar, cast
 
 import yaml
 from yaml.constructor import ConstructorError
 from yaml.error import Mark
 
-__all__ = ["MAX_DEPTH", "MAX_NODES", "TAG_PREFIX", "CoreSchemaLoader", "LimitError"]
+__all__ = ["MAX_DEPTH", "MAX_NODES", "TAG_PREFIX", "CoreSchemaLoader", "LimitError", "distinct_nodes"]
 
 #: The most nodes (scalars, lists and mappings) a document may have once its aliases are expanded:
 #: an alias counts as many nodes as the node it names, at every use. The largest shipped protocol
@@ -175,3 +176,20 @@ del _tag, _constructor
 # Timestamps, binary, sets, ordered maps and custom tags would not be plain data: refuse them.
 # The stub bounds a constructor's loader to the Loader classes, which SafeConstructor (defining it) is not.
 CoreSchemaLoader.add_constructor(None, yaml.SafeLoader.construct_undefined)  # type: ignore[type-var]
+
+
+def distinct_nodes(root: yaml.Node) -> Iterator[yaml.Node]:
+    """Every node of a composed document once: a node an alias names only at its first use (so a
+    recursive document ends), without recursion (so deep nesting does not overflow the stack)."""
+    seen: set[int] = set()
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        yield node
+        if isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(child for pair in node.value for child in pair)
