@@ -70,8 +70,8 @@ def section(result: CompareResult, command: str) -> str:
 
 
 def reached_at(path: Path, stage: str, target: float) -> int | None:
-    """The first step at which the accuracy over the last 20 trials of ``stage`` is at least ``target``, or None."""
-    trials = [trial for trial in read_trace(path).trials if trial.stage == stage]
+    """The first step at which the accuracy over the last 20 scored trials of ``stage`` reaches ``target``, or None."""
+    trials = [trial for trial in read_trace(path).trials if trial.stage == stage and not trial.correction]
     for end in range(LAST_TRIALS, len(trials) + 1):
         value = accuracy(trials[end - LAST_TRIALS : end])
         if value is not None and value >= target:

@@ -6,10 +6,13 @@
     python benchmarks/departures.py --variants default preset=paper picks_on_tie
 
 The variants: ``default`` (today's readings); for each entry of ``PAPER_PRESET`` (``skinnerlab/parameters.py``)
-the default with that one reading set to the paper's (``--set subject.KEY=VALUE``); and ``preset=paper``, every
-literal reading at once. Each variant runs ``protocols/dmts.yaml`` on ``--seeds`` and ``barpress.yaml`` and
+the default with that one reading set to the paper's (``--set subject.KEY=VALUE``); ``preset=paper``, every
+literal reading at once; then the numbers the paper does not give, each moved from its default (the
+nonstationarity reset off, exploration 0.05 and 0.2, and DMTS's inter-trial interval shortened to 3-6 steps,
+DMTS only). Each variant runs ``protocols/dmts.yaml`` on ``--seeds`` and ``barpress.yaml`` and
 ``toysort.yaml`` on ``--other-seeds``; a run's accuracy is the last-20 accuracy of its final stage (correct /
-(correct + incorrect) over its last 20 trials, 0 when none was judged, as ``benchmarks/dmts_learning.py``). The
+(correct + incorrect) over its last 20 scored trials, correction trials left out; 0 when none was judged, as
+``benchmarks/dmts_learning.py``). The
 table gives, per variant, the DMTS seeds reaching last-20 accuracy >= 0.8, the median DMTS accuracy, the median
 predictors created in a DMTS run, and the median final accuracy of each other protocol: paste it into
 docs/model.md. Runs are independent and deterministic per seed, so ``--jobs`` only changes the time taken.
@@ -44,10 +47,11 @@ PASS = 0.8
 
 @dataclass(frozen=True)
 class Variant:
-    """A named set of ``--set`` overrides of the subject."""
+    """A named set of ``--set`` overrides (of the subject, or of DMTS's stages with ``dmts_only``)."""
 
     name: str
     overrides: tuple[str, ...]
+    dmts_only: bool = False
 
 
 @dataclass(frozen=True)
@@ -77,13 +81,38 @@ def yaml_value(value: object) -> str:
     return value if isinstance(value, str) else json.dumps(value)
 
 
-def variants() -> list[Variant]:
+#: The stages of dmts.yaml with an inter-trial interval (R18).
+DMTS_TRIAL_STAGES = ("switch-press", "light-poke", "delayed-match")
+
+
+def paper_variants() -> list[Variant]:
     """``default``, one variant per literal reading of ``PAPER_PRESET``, and ``preset=paper``."""
     one_each = [
         Variant(f"{key}={yaml_value(value)}", (f"subject.{key}={yaml_value(value)}",))
         for key, value in flat(PAPER_PRESET).items()
     ]
     return [Variant("default", ()), *one_each, Variant("preset=paper", ("subject.preset=paper",))]
+
+
+def sensitivity_variants() -> list[Variant]:
+    """The choices where the paper gives no number (docs/model.md R11, R13, R18), each moved from the default:
+    the nonstationarity reset off, exploration halved and doubled, and DMTS's inter-trial interval shortened."""
+    shorter = "uniform(3, 6)"
+    return [
+        Variant("nonstationarity.enabled=false", ("subject.nonstationarity.enabled=false",)),
+        Variant("exploration=0.05", ("subject.exploration=0.05",)),
+        Variant("exploration=0.2", ("subject.exploration=0.2",)),
+        Variant(
+            f"inter_trial={shorter}",
+            tuple(f"stages.{stage}.trial.inter_trial={shorter}" for stage in DMTS_TRIAL_STAGES),
+            dmts_only=True,
+        ),
+    ]
+
+
+def variants() -> list[Variant]:
+    """Every variant, in table order: the paper's readings, then the sensitivity to the unstated numbers."""
+    return [*paper_variants(), *sensitivity_variants()]
 
 
 def chosen_variants(names: Sequence[str] | None) -> list[Variant]:
@@ -107,7 +136,7 @@ def run_one(job: tuple[str, tuple[str, ...], str, int]) -> Figures:
     sink = ListSink()
     simulate(protocol, sink, seed=seed)
     final = protocol.stages[-1].name
-    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == final][-LAST_TRIALS:]
+    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == final and not t.correction][-LAST_TRIALS:]
     judged = outcomes.count("correct") + outcomes.count("incorrect")
     created = sum(1 for p in sink.of(PredictorRecord) if p.event == "created")
     return Figures(variant, protocol_name, seed, outcomes.count("correct") / judged if judged else 0.0, created)
@@ -120,7 +149,8 @@ def jobs_for(
     out = []
     for variant in chosen:
         out += [(variant.name, variant.overrides, DMTS, seed) for seed in seeds]
-        out += [(variant.name, variant.overrides, other, seed) for other in OTHERS for seed in other_seeds]
+        if not variant.dmts_only:
+            out += [(variant.name, variant.overrides, other, seed) for other in OTHERS for seed in other_seeds]
     return out
 
 

@@ -3,7 +3,8 @@
     python benchmarks/dmts_learning.py --seeds 10                 # seeds 0..9
     python benchmarks/dmts_learning.py --seeds 20 --start 10 --jobs 2 --set subject.max_terms=2
 
-For each seed: trials and steps per stage, accuracy over the last 20 trials of the final stage,
+For each seed: trials and steps per stage, accuracy over the last 20 scored trials of the
+final stage (correction trials, which offer only the correct switch, left out),
 predictors created (total, and for SEE(switch1)/SEE(switch2)), resets, and with --final the
 predictors alive at the end. The last lines give the pass count (last-20 accuracy ≥ 0.8) and the
 mean, beside the paper's figures (§4.1: 170 trials = 10 + 20 + 20 + 120; about 300 predictors,
@@ -44,7 +45,7 @@ def run_seed(args: tuple[int, str, tuple[str, ...]]) -> SeedResult:
     ending = simulate(protocol, sink, seed=seed)
     seconds = time.perf_counter() - start
     final_stage = protocol.stages[-1].name
-    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == final_stage][-20:]
+    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == final_stage and not t.correction][-20:]
     judged = outcomes.count("correct") + outcomes.count("incorrect")
     end = sink.of(RunRecord)[-1].t
     predictors = sink.of(PredictorRecord)

@@ -164,7 +164,7 @@ class SpecSeedFigures:
     steps_to_end: dict[str, int]
     """Per stage completed: the steps of the run from its start to that stage's first completion."""
     final_accuracy: float | None
-    """Accuracy over the last 20 trials of the protocol's final stage (None: no judged trial there)."""
+    """Accuracy over the last 20 scored trials of the protocol's final stage (None: no judged trial there)."""
     reinforcers_per_100: float
     """Primary reinforcers received per 100 steps of the run."""
 
@@ -305,9 +305,9 @@ class CompareResult:
 def _final_accuracy(path: Path, final: str) -> float | None:
     """Accuracy over the last 20 trials of stage ``final`` in a trace (read through its index)."""
     from skinnerlab.trace.indexed import with_trace
-    from skinnerlab.trace.tables import accuracy, last_trials_of_stage
+    from skinnerlab.trace.tables import accuracy, last_scored_trials
 
-    value, _ = with_trace(path, lambda trace: accuracy(last_trials_of_stage(trace, final, LAST_TRIALS)))
+    value, _ = with_trace(path, lambda trace: accuracy(last_scored_trials(trace, final, LAST_TRIALS)))
     return value
 
 

@@ -102,8 +102,17 @@ class TrialRecord(Record):
     start: int = Field(description="Its first step.")
     outcome: Outcome | None
     choice: str | None = None
-    correction: bool = False
+    correction: bool = Field(
+        False,
+        description="A correction trial (§4.1): it repeats a sample against a side bias and is not scored.",
+    )
     variables: dict[str, str] = Field(default_factory=dict)
+
+    @property
+    def scored(self) -> bool:
+        """Whether the trial counts towards accuracy: every trial but a correction trial, which offers only the
+        correct choice (§4.1) and so cannot be incorrect."""
+        return not self.correction
 
 
 class StageRecord(Record):
@@ -118,9 +127,10 @@ class StageRecord(Record):
     trials: int
     steps: int
     reinforcers: int = Field(description="Primary reinforcers received.")
-    correct: int
-    incorrect: int
-    omissions: int
+    correct: int = Field(description="Scored trials (not correction trials) that ended correct.")
+    incorrect: int = Field(description="Scored trials that ended incorrect.")
+    omissions: int = Field(description="Scored trials that ended in an omission.")
+    corrections: int = Field(0, description="Correction trials (§4.1), not scored: counted apart from the rest.")
 
 
 class ComponentRecord(Record):

@@ -30,8 +30,9 @@ departures = _load()
 
 
 def test_a_variant_per_reading_of_the_preset_beside_the_default_and_the_whole_preset() -> None:
-    names = [v.name for v in departures.variants()]
+    names = [v.name for v in departures.paper_variants()]
     assert names[0] == "default" and names[-1] == "preset=paper"
+    assert [v.name for v in departures.variants()] == names + [v.name for v in departures.sensitivity_variants()]
     assert [n.partition("=")[0] for n in names[1:-1]] == list(departures.flat(PAPER_PRESET))
     assert "nonstationarity.max_resets=null" in names
     assert "deletion.subset_keeps_instrumental=false" in names
@@ -84,6 +85,29 @@ def test_unknown_variants_are_refused_and_a_parameter_name_picks_its_variant() -
     assert [v.name for v in departures.chosen_variants(["picks_on_tie", "default"])] == ["default", "picks_on_tie=2"]
     with pytest.raises(SystemExit, match="unknown variants"):
         departures.chosen_variants(["picks_on_ties"])
+
+
+def test_the_sensitivity_variants_move_one_number_each() -> None:
+    """Each sensitivity variant's overrides change what its name says and nothing else of the subject."""
+    default = load_protocol(ROOT / "protocols" / "dmts.yaml").protocol
+    for variant in departures.sensitivity_variants():
+        changed = load_protocol(ROOT / "protocols" / "dmts.yaml", variant.overrides).protocol
+        key, _, value = variant.name.partition("=")
+        if variant.dmts_only:
+            stages = [s for s in changed.stages if s.name in departures.DMTS_TRIAL_STAGES]
+            assert stages and all(str(s.trial.inter_trial) == value for s in stages)
+            assert changed.subject == default.subject
+        else:
+            node: Any = changed.subject
+            for part in key.split("."):
+                node = getattr(node, part)
+            assert str(node).lower() == value
+            assert changed.stages == default.stages
+
+
+def test_a_dmts_only_variant_runs_on_dmts_alone() -> None:
+    shorter = [v for v in departures.sensitivity_variants() if v.dmts_only]
+    assert {p for _, _, p, _ in departures.jobs_for(shorter, [1, 2], [1])} == {"dmts"}
 
 
 def test_jobs_cover_every_variant_protocol_and_seed() -> None:

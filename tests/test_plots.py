@@ -137,7 +137,7 @@ def test_learning_curve_median_is_blockwise(traces: list[Trace], tmp_path: Path)
     first_match = []  # the first block of delayed-match trials in each trace
     for trace in traces:
         stage = [trial for trial in trace.trials if trial.stage == "delayed-match"]
-        block = [trial.outcome for trial in stage[:5]]
+        block = [trial.outcome for trial in stage[:5] if not trial.correction]  # correction trials are not scored
         judged = block.count("correct") + block.count("incorrect")
         first_match.append(block.count("correct") / judged if judged else None)
     ys = list(median.get_ydata())

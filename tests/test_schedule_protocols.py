@@ -155,7 +155,7 @@ def measures(stage: str, **fields: Any) -> SimpleNamespace:
 
 
 def trial(stage: str, cue: str, outcome: str | None) -> SimpleNamespace:
-    return SimpleNamespace(topic="/trial", stage=stage, outcome=outcome, variables={"cue": cue})
+    return SimpleNamespace(topic="/trial", stage=stage, outcome=outcome, variables={"cue": cue}, correction=False)
 
 
 def test_a_stage_d_prime_is_the_analyses_one_and_none_without_both_kinds_of_trial(script: ModuleType) -> None:

@@ -30,7 +30,7 @@ def _across() -> tuple[Callable[[list[Path]], Any], Callable[[Any], str]] | None
 
 
 def _last_accuracy(path: Path) -> str:
-    """Accuracy over the last trials of the stage the run ended in, from the trace's TrialRecords."""
+    """Accuracy over the last scored trials of the stage the run ended in, from the trace's TrialRecords."""
     from skinnerlab.trace import read_trace
     from skinnerlab.trace.tables import LAST_TRIALS, accuracy
 
@@ -38,7 +38,7 @@ def _last_accuracy(path: Path) -> str:
     if not trials:
         return "—"
     final = trials[-1].stage
-    value = accuracy([trial for trial in trials if trial.stage == final][-LAST_TRIALS:])
+    value = accuracy([trial for trial in trials if trial.stage == final and not trial.correction][-LAST_TRIALS:])
     return "—" if value is None else f"{value:.2f} {final}"
 
 

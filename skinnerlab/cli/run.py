@@ -22,11 +22,15 @@ def _fraction(value: float | None) -> str:
 
 
 def stage_table(result: RunResult) -> Table:
-    """The per-stage table printed at the end of a run."""
+    """The per-stage table printed at the end of a run; correct and incorrect count the scored trials, and
+    a ``corrections`` column counts the correction trials (§4.1, not scored) when a stage had any."""
     from rich.table import Table
 
     table = Table(title=f"{result.protocol} · seed {result.seed} · {result.subject}", title_justify="left")
-    for column in ("stage", "trials", "steps", "reinforcers", "correct", "incorrect", "accuracy", "ended by"):
+    corrections = any(s.record.corrections for s in result.stages)  # a column only where there are some
+    columns = ["stage", "trials", "steps", "reinforcers", "correct", "incorrect"]
+    columns += ["corrections"] if corrections else []
+    for column in (*columns, "accuracy", "ended by"):
         table.add_column(column, justify="left" if column in ("stage", "ended by") else "right")
     learning = any(s.predictors_created or s.predictors_deleted for s in result.stages)
     if learning:
@@ -40,6 +44,7 @@ def stage_table(result: RunResult) -> Table:
             str(record.reinforcers),
             str(record.correct),
             str(record.incorrect),
+            *([str(record.corrections)] if corrections else []),
             _fraction(stage.accuracy),
             record.reason,
         ]

@@ -1,8 +1,9 @@
 """A stage's criterion in progress: when the stage has done its work (``criterion:``).
 
 The keys other than ``breakpoint`` form a conjunction, met when all given hold: ``accuracy`` over
-the last ``window`` trials and ``in_a_row`` (the last N trials all correct) are judged after each
-trial and hold until the next; ``reinforcers`` (primary reinforcers received in the stage) and
+the last ``window`` scored trials and ``in_a_row`` (the last N scored trials all correct) are judged
+after each scored trial and hold until the next (a correction trial, §4.1, is not scored: it offers
+only the correct choice); ``reinforcers`` (primary reinforcers received in the stage) and
 ``response_rate`` (responses per 100 steps over the last W steps, once W steps have run) are judged
 at every step, so they end free-operant stages too. ``breakpoint`` ends the stage by itself after N
 steps in a row without a primary reinforcer (the progressive-ratio breakpoint, Richardson & Roberts
@@ -83,8 +84,8 @@ class CriterionRun:
         return self._per_step
 
     def after_trial(self, outcomes: list[str | None]) -> bool:
-        """Judge the per-trial keys after a trial (``outcomes`` so far, the last just ended); whether the
-        conjunction is met now."""
+        """Judge the per-trial keys after a scored trial (``outcomes`` of the scored trials so far, the last
+        just ended); whether the conjunction is met now."""
         outcome = outcomes[-1] if outcomes else None
         self._run = self._run + 1 if outcome == "correct" else 0
         hold = True

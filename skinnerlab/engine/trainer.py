@@ -37,7 +37,9 @@ class _StageProgress:
     start: int
     drawer: VariableDrawer | None
     tally: ResponseTally
-    outcomes: list[str | None] = field(default_factory=list)
+    outcomes: list[str | None] = field(default_factory=list)  # every trial's, in order
+    scored: list[str | None] = field(default_factory=list)  # the scored trials' (not correction trials, §4.1)
+    last_scored: bool = False  # whether the trial that ended last was scored (criterion and regress judge it)
     choices: deque[str] = field(default_factory=deque)
     steps: int = 0
     reinforcers: int = 0
@@ -261,6 +263,9 @@ class Trainer:
         trial, progress = self.trial, self.progress
         assert trial is not None and progress is not None
         progress.outcomes.append(trial.outcome)
+        progress.last_scored = not trial.correction  # a correction trial offers only the correct choice (§4.1)
+        if progress.last_scored:
+            progress.scored.append(trial.outcome)
         policy = progress.stage.correction
         if policy is not None and trial.choice is not None:
             progress.choices.append(trial.choice)
@@ -290,15 +295,16 @@ class Trainer:
         """After a trial: end the stage (count, criterion) or go back (regress); else maybe start the next."""
         progress = self.progress
         assert progress is not None
-        stage, outcomes = progress.stage, progress.outcomes
+        stage, scored = progress.stage, progress.scored
         reason: StageEnd | None = None
-        if progress.criterion is not None and progress.criterion.after_trial(outcomes):
+        judged = progress.last_scored  # a correction trial changes neither criterion nor regress
+        if judged and progress.criterion is not None and progress.criterion.after_trial(scored):
             reason = "criterion"
-        if reason is None and stage.regress is not None and len(outcomes) >= stage.regress.window:
-            recent = accuracy(outcomes[-stage.regress.window :])
+        if reason is None and judged and stage.regress is not None and len(scored) >= stage.regress.window:
+            recent = accuracy(scored[-stage.regress.window :])
             if recent is not None and recent < stage.regress.accuracy_below:
                 reason = "regress"
-        if reason is None and stage.trials is not None and len(outcomes) >= stage.trials:
+        if reason is None and stage.trials is not None and len(progress.outcomes) >= stage.trials:
             reason = "trials"
         if reason is not None:
             records.extend(self._end_stage(t, reason, situation, assignments))
@@ -354,19 +360,21 @@ class Trainer:
     def _stage_record(self, t: int, reason: StageEnd) -> StageRecord:
         progress = self.progress
         assert progress is not None
-        outcomes = progress.outcomes
+        scored = progress.scored
+        trials = len(progress.outcomes)
         return StageRecord.model_construct(
             t=t,
             stage=progress.stage.name,
             index=progress.index,
             start=progress.start,
             reason=reason,
-            trials=len(outcomes),
+            trials=trials,
             steps=progress.steps,
             reinforcers=progress.reinforcers,
-            correct=outcomes.count("correct"),
-            incorrect=outcomes.count("incorrect"),
-            omissions=outcomes.count("omission"),
+            correct=scored.count("correct"),
+            incorrect=scored.count("incorrect"),
+            omissions=scored.count("omission"),
+            corrections=trials - len(scored),
         )
 
     def _start_stage(self, index: int, start: int, situation: Situation, assignments: list[tuple[str, str]]) -> None:

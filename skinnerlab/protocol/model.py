@@ -384,7 +384,8 @@ class Criterion(_Model):
     """When a stage has done its work. The keys given other than ``breakpoint`` form a conjunction: the
     stage ends (reason ``criterion``) once all of them hold; ``breakpoint`` ends it by itself (reason
     ``breakpoint``, Richardson & Roberts 1996). ``accuracy`` and ``in_a_row`` are judged after each
-    trial, ``reinforcers`` and ``response_rate`` at every step (so they work without trials too)."""
+    scored trial (a correction trial is not scored, §4.1), ``reinforcers`` and ``response_rate`` at every
+    step (so they work without trials too)."""
 
     accuracy: Probability | None = Field(None, description="Fraction correct of correct + incorrect trials.")
     window: Count | None = Field(None, description="Over how many of the most recent trials (with 'accuracy').")
@@ -434,7 +435,10 @@ class Correction(_Model):
     Over the last ``window`` trials with a recorded ``choice``, if one value was chosen more than
     ``bias_ratio`` times as often as another (or ``min_choices`` times against none), the next
     trial is a correction trial: ``$correction`` is true and ``variable`` is set to the value chosen
-    least (``sample: under-chosen``) or left as drawn (``sample: scheduled``).
+    least (``sample: under-chosen``) or left as drawn (``sample: scheduled``). A correction trial is
+    not scored, as in the animal literature: the stage's ``correct``/``incorrect``/``omissions`` and
+    every accuracy, criterion and ``regress`` leave it out, and the stage record counts it under
+    ``corrections``.
     """
 
     variable: Name = Field(description="The trial variable that holds the correct choice, e.g. sample.")

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from skinnerlab.errors import MixedProtocolsError, SkinnerlabError, TraceError, did_you_mean
 from skinnerlab.trace.indexed import with_trace
 from skinnerlab.trace.reader import file_kind
-from skinnerlab.trace.tables import LAST_TRIALS, accuracy, last_trials_of_stage, summary
+from skinnerlab.trace.tables import LAST_TRIALS, accuracy, last_scored_trials, summary
 
 if TYPE_CHECKING:
     from skinnerlab.trace.indexed import TraceLike as Trace
@@ -119,7 +119,7 @@ class _Seen:
     path: Path
     figures: dict[str, Any]
     last: dict[str, float | None]
-    """Per stage, the accuracy over its last 20 trials in the run."""
+    """Per stage, the accuracy over its last 20 scored trials in the run (correction trials left out)."""
     protocol_stages: list[str] | None
     ended: set[str]
     reason: str | None
@@ -137,7 +137,7 @@ def _see(path: Path | str) -> _Seen:
     def compute(trace: Trace) -> tuple[dict[str, Any], dict[str, float | None]]:
         figures = summary(trace)
         names = dict.fromkeys(stage["name"] for stage in figures["stages"])
-        return figures, {name: accuracy(last_trials_of_stage(trace, name, LAST_TRIALS)) for name in names}
+        return figures, {name: accuracy(last_scored_trials(trace, name, LAST_TRIALS)) for name in names}
 
     (figures, last), trace = with_trace(path, compute)
     return _Seen(

@@ -129,9 +129,12 @@ def matching(measures: Iterable[MeasuresRecord]) -> dict[str, Any]:
 
 
 def by_variable(trials: Iterable[TrialRecord]) -> dict[str, dict[str, dict[str, int]]]:
-    """Outcome counts of these trials by each trial variable's value: ``{variable: {value: {outcome: n}}}``."""
+    """Outcome counts of the scored trials among these (correction trials left out, §4.1) by each trial
+    variable's value: ``{variable: {value: {outcome: n}}}``."""
     table: dict[str, dict[str, dict[str, int]]] = {}
     for trial in trials:
+        if trial.correction:
+            continue
         outcome = trial.outcome if trial.outcome is not None else "omission"
         for variable, value in trial.variables.items():
             counts = table.setdefault(variable, {}).setdefault(value, dict.fromkeys(OUTCOMES, 0))
@@ -149,11 +152,12 @@ def d_prime(hits: int, misses: int, false_alarms: int, correct_rejections: int) 
 
 
 def detection_table(trials: Iterable[TrialRecord], variable: str, signal: str) -> dict[str, Any]:
-    """Hits, misses, false alarms and correct rejections of these trials, their rates and d' (see the module)."""
+    """Hits, misses, false alarms and correct rejections of the scored trials among these (correction trials
+    left out), their rates and d' (see the module)."""
     hits = misses = false_alarms = rejections = 0
     for trial in trials:
         value = trial.variables.get(variable)
-        if value is None:
+        if value is None or trial.correction:
             continue
         if value == signal:
             if trial.outcome == "correct":

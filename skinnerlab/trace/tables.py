@@ -34,7 +34,7 @@ __all__ = [
     "figure5",
     "figure6",
     "initial_devices",
-    "last_trials_of_stage",
+    "last_scored_trials",
     "predictors_alive",
     "predictors_table",
     "select_steps",
@@ -248,8 +248,9 @@ def _predictor_row(record: PredictorRecord) -> list[str]:
 
 
 def accuracy(trials: Sequence[TrialRecord]) -> float | None:
-    """Correct / (correct + incorrect) over these trials; None when none was correct or incorrect."""
-    outcomes = Counter(trial.outcome for trial in trials)
+    """Correct / (correct + incorrect) over the scored trials among these (a correction trial is not scored,
+    §4.1); None when none was correct or incorrect."""
+    outcomes = Counter(trial.outcome for trial in trials if not trial.correction)
     judged = outcomes["correct"] + outcomes["incorrect"]
     return outcomes["correct"] / judged if judged else None
 
@@ -275,7 +276,7 @@ def summary(trace: Trace) -> dict[str, Any]:
     for stage, measures in zip(trace.stages, stage_measures(trace.stages, trace.measures), strict=True):
         # every trial of the stage, for the outcomes by variable (the trials' chunks, never the steps')
         everything = _last_trials(trace, stage.stage, stage.start, stage.t, None)
-        trials = everything[-LAST_TRIALS:]
+        trials = [trial for trial in everything if not trial.correction][-LAST_TRIALS:]  # the last scored
         stages.append(
             _analysed(
                 {
@@ -287,6 +288,7 @@ def summary(trace: Trace) -> dict[str, Any]:
                     "correct": stage.correct,
                     "incorrect": stage.incorrect,
                     "omissions": stage.omissions,
+                    "corrections": stage.corrections,
                     "accuracy": _ratio(stage.correct, stage.incorrect),
                     "accuracy_last_20": accuracy(trials),
                 },
@@ -348,7 +350,8 @@ def _running_stages(trace: Trace, detection: dict[str, tuple[str, str]]) -> list
     entries = []
     for run in runs:
         trials = _last_trials(trace, run.name, run.first, run.last, None)
-        outcomes = Counter(trial.outcome for trial in trials)
+        scored = [trial for trial in trials if not trial.correction]
+        outcomes = Counter(trial.outcome for trial in scored)
         entries.append(
             _analysed(
                 {
@@ -360,8 +363,9 @@ def _running_stages(trace: Trace, detection: dict[str, tuple[str, str]]) -> list
                     "correct": outcomes["correct"],
                     "incorrect": outcomes["incorrect"],
                     "omissions": outcomes["omission"],
-                    "accuracy": accuracy(trials),
-                    "accuracy_last_20": accuracy(trials[-LAST_TRIALS:]),
+                    "corrections": len(trials) - len(scored),
+                    "accuracy": accuracy(scored),
+                    "accuracy_last_20": accuracy(scored[-LAST_TRIALS:]),
                 },
                 None,
                 trials,
@@ -382,30 +386,40 @@ class _Run:
     reinforcers: int
 
 
-def _last_trials(trace: Trace, stage: str, first: int, last: int, count: int | None) -> list[TrialRecord]:
-    """The last ``count`` (or all) trials of ``stage`` that ended in steps ``first`` to ``last``.
+def _last_trials(
+    trace: Trace, stage: str, first: int, last: int, count: int | None, *, scored: bool = False
+) -> list[TrialRecord]:
+    """The last ``count`` (or all) trials of ``stage`` that ended in steps ``first`` to ``last`` (only the
+    scored ones, not correction trials, with ``scored``).
 
     Through the index, only the chunks of trials needed are read, from the end backwards.
     """
+
+    def keep(trial: TrialRecord) -> bool:
+        return trial.stage == stage and not (scored and trial.correction)
+
     if isinstance(trace.trials, list):
-        found = [trial for trial in trace.trials if trial.stage == stage and first <= trial.t <= last]
+        found = [trial for trial in trace.trials if keep(trial) and first <= trial.t <= last]
         return found if count is None else found[-count:] if count else []
     if count is None:
-        return [trial for trial in trace.trials.between(first, last) if trial.stage == stage]
-    return trace.trials.last_between(first, last, count, lambda trial: trial.stage == stage)
+        return [trial for trial in trace.trials.between(first, last) if keep(trial)]
+    return trace.trials.last_between(first, last, count, keep)
 
 
-def last_trials_of_stage(trace: Trace, stage: str, count: int = LAST_TRIALS) -> list[TrialRecord]:
-    """The last ``count`` trials of ``stage`` over the whole run (a stage gone back to has several entries)."""
+def last_scored_trials(trace: Trace, stage: str, count: int = LAST_TRIALS) -> list[TrialRecord]:
+    """The last ``count`` scored trials of ``stage`` over the whole run (a stage gone back to has several
+    entries): the trials its last-20 accuracy is judged on, correction trials (§4.1) left out."""
     if isinstance(trace.trials, list):
-        return [trial for trial in trace.trials if trial.stage == stage][-count:] if count else []
+        return (
+            [trial for trial in trace.trials if trial.stage == stage and not trial.correction][-count:] if count else []
+        )
     last_end = trace.stages[-1].t if trace.stages else -1
-    found = _last_trials(trace, stage, last_end + 1, _END, count)  # a stage still running at the end
+    found = _last_trials(trace, stage, last_end + 1, _END, count, scored=True)  # a stage still running at the end
     for entry in reversed(trace.stages):
         if len(found) >= count:
             break
         if entry.stage == stage:
-            found[:0] = _last_trials(trace, stage, entry.start, entry.t, count - len(found))
+            found[:0] = _last_trials(trace, stage, entry.start, entry.t, count - len(found), scored=True)
     return found[-count:] if count else []
 
 
@@ -428,13 +442,15 @@ def summary_table(summary: dict[str, Any]) -> str:
         "complete" if summary.get("complete") else "incomplete",
     ]
     lines = ["   ".join(identity)]
-    header = ["stage", "ended", "trials", "steps", "reinforcers", "correct", "incorrect", "omissions", "accuracy"]
-    header.append(f"last {LAST_TRIALS}")
+    counted = ["trials", "steps", "reinforcers", "correct", "incorrect", "omissions"]
+    if any(stage.get("corrections") for stage in summary.get("stages", [])):
+        counted.append("corrections")  # correction trials, not scored (§4.1): shown only where there are some
+    header = ["stage", "ended", *counted, "accuracy", f"last {LAST_TRIALS}"]
     rows = [
         [
             str(stage["name"]),
             str(stage.get("reason") or ""),
-            *(str(stage[key]) for key in ("trials", "steps", "reinforcers", "correct", "incorrect", "omissions")),
+            *(str(stage.get(key, 0)) for key in counted),
             _fraction(stage["accuracy"]),
             _fraction(stage["accuracy_last_20"]),
         ]

@@ -182,6 +182,7 @@ def test_summary_json(runner: CliRunner, trace_file: Path) -> None:
             "correct": 3,
             "incorrect": 0,
             "omissions": 0,
+            "corrections": 0,
             "accuracy": 1.0,
             "accuracy_last_20": 1.0,
             "measures": None,

@@ -9,7 +9,9 @@ import pytest
 from engine_support import DELAYED_MATCH, SWITCH_PRESS, DmtsPlayer, dmts_stage, protocol_from, run, script
 
 from skinnerlab.engine import generator
+from skinnerlab.protocol.model import Criterion
 from skinnerlab.subjects import Decision, Observation, Subject
+from skinnerlab.trace.tables import accuracy
 
 # --- correction trials (§4.1) ---------------------------------------------------------------------
 
@@ -80,6 +82,40 @@ def test_scheduled_correction_keeps_the_drawn_sample() -> None:
     match = [s for s in records.steps if s.trial == 5 and s.phase == "match"]
     assert match
     assert all(s.devices["switch2"] == "retracted" for s in match)
+
+
+@pytest.mark.parametrize(("in_a_row", "ended_at", "corrections"), [(3, 3, 0), (4, 9, 1)])
+def test_correction_trials_are_not_scored(in_a_row: int, ended_at: int, corrections: int) -> None:
+    """A correction trial offers only the correct switch (§4.1): the stage's counts, its criterion and the
+    trace's accuracy leave it out, and the stage record counts it under ``corrections``."""
+    plan = ["switch1", "switch2", "switch1", "switch1"]  # trial 4 incorrect; trial 5 a correction trial
+
+    def choose(n: int, sample: str | None) -> str:
+        return plan[n] if n < len(plan) else sample  # type: ignore[return-value]
+
+    stage = dmts_stage(DELAYED_MATCH).stages[0]
+    criterion = Criterion(in_a_row=in_a_row)
+    protocol = dmts_stage(DELAYED_MATCH).model_copy(
+        update={"stages": [stage.model_copy(update={"criterion": criterion})]}
+    )
+    records = run(protocol, DmtsPlayer(protocol, choose), max_steps=600)
+    trials = records.trials
+    first = records.stages[0]
+    assert first.reason == "criterion"
+    scored = [t for t in trials if not t.correction]
+    # The run of correct scored trials: 3 at trial 3; after the error at 4, the correction trial at 5 does not
+    # count, so 4 in a row is reached at trial 9, not 8.
+    assert first.trials == ended_at
+    assert [t.correction for t in trials[:ended_at]].count(True) == first.corrections == corrections
+    if corrections:
+        assert trials[4].correction and trials[4].outcome == "correct"
+    assert (first.correct, first.incorrect, first.omissions) == (
+        sum(t.outcome == "correct" for t in scored),
+        sum(t.outcome == "incorrect" for t in scored),
+        sum(t.outcome == "omission" for t in scored),
+    )
+    assert first.correct + first.incorrect + first.omissions + first.corrections == first.trials
+    assert accuracy(trials) == first.correct / (first.correct + first.incorrect)
 
 
 # --- stage criteria and regression ----------------------------------------------------------------

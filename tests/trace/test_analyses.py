@@ -20,7 +20,7 @@ from skinnerlab.trace.analyses import (
     stage_measures,
 )
 from skinnerlab.trace.indexed import open_trace
-from skinnerlab.trace.tables import summary, summary_table
+from skinnerlab.trace.tables import accuracy, summary, summary_table
 
 L, R = "PRESS(left)", "PRESS(right)"
 
@@ -259,3 +259,28 @@ def test_summary_holds_the_analyses(tmp_path: Path, reader: object) -> None:
     assert "s: detection cue = go: hits 8, misses 2, false alarms 1, correct rejections 9" in text
     assert f"conc0: responses {L} 30, {R} 10; rate 400/100 steps" in text
     assert "matching over 2 stages: a 1.000, b 1.000" in text
+
+
+def _scoring_trials() -> list[TrialRecord]:
+    """Go/no-go trials of which the correction trials would change every figure if they were counted."""
+    plan = [("go", "correct", False), ("nogo", "incorrect", False), ("nogo", "correct", True), ("go", "omission", True)]
+    return [
+        TrialRecord(t=n, stage="s", trial=n + 1, index=n + 1, start=n, outcome=outcome, correction=correction,
+                    variables={"cue": cue})
+        for n, (cue, outcome, correction) in enumerate(plan)
+    ]  # fmt: skip
+
+
+def test_correction_trials_are_not_scored_by_the_analyses() -> None:
+    """A correction trial (§4.1) counts in neither the outcomes by variable, the detection table nor accuracy."""
+    trials = _scoring_trials()
+    assert by_variable(trials) == {
+        "cue": {
+            "go": {"correct": 1, "incorrect": 0, "omission": 0},
+            "nogo": {"correct": 0, "incorrect": 1, "omission": 0},
+        }
+    }
+    table = detection_table(trials, "cue", "go")
+    assert (table["hits"], table["misses"], table["false_alarms"], table["correct_rejections"]) == (1, 0, 1, 0)
+    assert accuracy(trials) == 0.5
+    assert accuracy(trials[2:]) is None  # only correction trials: nothing was judged

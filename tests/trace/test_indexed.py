@@ -34,7 +34,7 @@ from skinnerlab.trace import (
     with_trace,
 )
 from skinnerlab.trace.across import summarize_traces
-from skinnerlab.trace.tables import accuracy, last_trials_of_stage
+from skinnerlab.trace.tables import accuracy, last_scored_trials
 
 DMTS = Path(__file__).resolve().parents[2] / "protocols" / "dmts.yaml"
 SHORT = [
@@ -131,7 +131,7 @@ def check_same_tables(path: Path) -> None:
     for trial in numbers:
         assert figure5(indexed, trial=trial) == figure5(whole, trial=trial), trial
     for stage in {stage.stage for stage in whole.stages}:
-        assert last_trials_of_stage(indexed, stage) == last_trials_of_stage(whole, stage)
+        assert last_scored_trials(indexed, stage) == last_scored_trials(whole, stage)
 
 
 @settings(max_examples=60, deadline=None)
@@ -333,7 +333,7 @@ def test_summarize_traces_through_the_index_matches(random_run: Path, learner_ru
         expected = []
         for whole in wholes:
             reached = any(entry["name"] == stage["name"] for entry in summary(whole)["stages"])
-            expected.append(accuracy(last_trials_of_stage(whole, stage["name"])) if reached else None)
+            expected.append(accuracy(last_scored_trials(whole, stage["name"])) if reached else None)
         assert stage["accuracy_last_20"]["values"] == expected
 
 
