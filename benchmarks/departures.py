@@ -7,15 +7,17 @@
 
 The variants: ``default`` (today's readings); for each entry of ``PAPER_PRESET`` (``skinnerlab/parameters.py``)
 the default with that one reading set to the paper's (``--set subject.KEY=VALUE``); ``preset=paper``, every
-literal reading at once; then the numbers the paper does not give, each moved from its default (the
-nonstationarity reset off, exploration 0.05 and 0.2, and DMTS's inter-trial interval shortened to 3-6 steps,
-DMTS only). Each variant runs ``protocols/dmts.yaml`` on ``--seeds`` and ``barpress.yaml`` and
+literal reading at once; then the readings that make or break learning and the numbers the paper does not give,
+each moved from its default (``sensitivity_variants``; DMTS's inter-trial interval shortened to 3-6 steps on DMTS
+only). Each variant runs ``protocols/dmts.yaml`` on ``--seeds`` and ``barpress.yaml`` and
 ``toysort.yaml`` on ``--other-seeds``; a run's accuracy is the last-20 accuracy of its final stage (correct /
 (correct + incorrect) over its last 20 scored trials, correction trials left out; 0 when none was judged, as
 ``benchmarks/dmts_learning.py``). The
-table gives, per variant, the DMTS seeds reaching last-20 accuracy >= 0.8, the median DMTS accuracy, the median
-predictors created in a DMTS run, and the median final accuracy of each other protocol: paste it into
-docs/model.md. Runs are independent and deterministic per seed, so ``--jobs`` only changes the time taken.
+table gives, per variant, the DMTS seeds reaching last-20 accuracy >= 0.8, the median DMTS accuracy, the mean
+accuracy over the whole final stage, the median scored trials until the last-20 accuracy first reached 0.8 (how
+fast it learnt), the median predictors created and conjunctions kept in a DMTS run (the economy, and the cost
+of a step), and the median final accuracy of each other protocol: paste it into docs/model.md. Runs are
+independent and deterministic per seed, so ``--jobs`` only changes the time taken.
 """
 
 from __future__ import annotations
@@ -32,8 +34,8 @@ from pathlib import Path
 from typing import Any
 
 from skinnerlab.batch import parse_seeds
-from skinnerlab.engine import ListSink, simulate
-from skinnerlab.parameters import PAPER_PRESET
+from skinnerlab.engine import Engine, ListSink
+from skinnerlab.parameters import PAPER_PRESET, SkinnerbotParameters
 from skinnerlab.protocol import load_protocol
 from skinnerlab.records import PredictorRecord, TrialRecord
 from skinnerlab.trace.tables import LAST_TRIALS
@@ -56,13 +58,33 @@ class Variant:
 
 @dataclass(frozen=True)
 class Figures:
-    """One run's result: its last-20 accuracy of the final stage, and the predictors it created."""
+    """One run's result: its last-20 accuracy of the final stage, the predictors it created, its accuracy over
+    the whole final stage, and the scored trials of the final stage until its last-20 accuracy first reached
+    ``PASS`` (None if it never did)."""
 
     variant: str
     protocol: str
     seed: int
     accuracy: float
     created: int
+    stage_accuracy: float = 0.0
+    to_pass: int | None = None
+    conjunctions: int = 0  # the conjunctions the learner keeps at the end (its tables' size: the cost of a step)
+
+
+def scored_figures(outcomes: Sequence[str | None]) -> tuple[float, float, int | None]:
+    """Of a final stage's scored trials' outcomes: the last-20 accuracy, the whole stage's, and the trials until
+    the last-20 accuracy first reached ``PASS`` (judged from the 20th trial on; None if never)."""
+
+    def ratio(window: Sequence[str | None]) -> float:
+        judged = window.count("correct") + window.count("incorrect")
+        return window.count("correct") / judged if judged else 0.0
+
+    to_pass = next(
+        (end for end in range(LAST_TRIALS, len(outcomes) + 1) if ratio(outcomes[end - LAST_TRIALS : end]) >= PASS),
+        None,
+    )
+    return ratio(outcomes[-LAST_TRIALS:]), ratio(outcomes), to_pass
 
 
 def flat(mapping: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -85,20 +107,47 @@ def yaml_value(value: object) -> str:
 DMTS_TRIAL_STAGES = ("switch-press", "light-poke", "delayed-match")
 
 
+#: For each reading of ``PAPER_PRESET``, skinnerlab's alternative (docs/model.md R7, R11, R20-R22): the value
+#: the default had before issue 13 measured them. The variants flip each one away from today's default.
+ALTERNATIVES: dict[str, Any] = {
+    "picks_on_tie": 1,
+    "best_pools": "predicates",
+    "grow_on": "trigger",
+    "deletion.cooldown": 300,
+    "deletion.subset_keeps_instrumental": True,
+    "nonstationarity.max_resets": 1,
+}
+
+
+def default_value(key: str) -> Any:
+    """The default skinnerbot's value of a dotted parameter key."""
+    node: Any = SkinnerbotParameters()
+    for part in key.split("."):
+        node = getattr(node, part)
+    return node
+
+
 def paper_variants() -> list[Variant]:
-    """``default``, one variant per literal reading of ``PAPER_PRESET``, and ``preset=paper``."""
-    one_each = [
-        Variant(f"{key}={yaml_value(value)}", (f"subject.{key}={yaml_value(value)}",))
-        for key, value in flat(PAPER_PRESET).items()
-    ]
-    return [Variant("default", ()), *one_each, Variant("preset=paper", ("subject.preset=paper",))]
+    """``default``; for each reading of ``PAPER_PRESET``, the default with that one reading flipped (to the
+    paper's if the default departs from it, else to skinnerlab's alternative); and ``preset=paper``."""
+    flipped = []
+    for key, value in flat(PAPER_PRESET).items():
+        other = ALTERNATIVES[key] if default_value(key) == value else value
+        flipped.append(Variant(f"{key}={yaml_value(other)}", (f"subject.{key}={yaml_value(other)}",)))
+    return [Variant("default", ()), *flipped, Variant("preset=paper", ("subject.preset=paper",))]
 
 
 def sensitivity_variants() -> list[Variant]:
-    """The choices where the paper gives no number (docs/model.md R11, R13, R18), each moved from the default:
-    the nonstationarity reset off, exploration halved and doubled, and DMTS's inter-trial interval shortened."""
+    """The readings that make or break learning, and the numbers the paper does not give (docs/model.md R3, R5,
+    R11, R13, R18, R23), each moved from the default: PRESS persistence halved, stimuli counted while present,
+    conjunctions of at most two terms, a reset of the predictors' counts only, no reset, exploration halved
+    and doubled, and DMTS's inter-trial interval shortened."""
     shorter = "uniform(3, 6)"
     return [
+        Variant("persistence.PRESS=4", ("subject.persistence.PRESS=4",)),
+        Variant("stimulus_counting=presence", ("subject.stimulus_counting=presence",)),
+        Variant("max_terms=2", ("subject.max_terms=2",)),
+        Variant("nonstationarity.clears=predictors", ("subject.nonstationarity.clears=predictors",)),
         Variant("nonstationarity.enabled=false", ("subject.nonstationarity.enabled=false",)),
         Variant("exploration=0.05", ("subject.exploration=0.05",)),
         Variant("exploration=0.2", ("subject.exploration=0.2",)),
@@ -134,12 +183,15 @@ def run_one(job: tuple[str, tuple[str, ...], str, int]) -> Figures:
     variant, overrides, protocol_name, seed = job
     protocol = load_protocol(ROOT / "protocols" / f"{protocol_name}.yaml", overrides).protocol
     sink = ListSink()
-    simulate(protocol, sink, seed=seed)
+    engine = Engine(protocol, sink, seed=seed)
+    engine.reset()
+    engine.run()
+    registry = getattr(engine.subject, "registry", None)
     final = protocol.stages[-1].name
-    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == final and not t.correction][-LAST_TRIALS:]
-    judged = outcomes.count("correct") + outcomes.count("incorrect")
+    outcomes = [t.outcome for t in sink.of(TrialRecord) if t.stage == final and not t.correction]
+    last, whole, to_pass = scored_figures(outcomes)
     created = sum(1 for p in sink.of(PredictorRecord) if p.event == "created")
-    return Figures(variant, protocol_name, seed, outcomes.count("correct") / judged if judged else 0.0, created)
+    return Figures(variant, protocol_name, seed, last, created, whole, to_pass, len(registry) if registry else 0)
 
 
 def jobs_for(
@@ -158,6 +210,20 @@ def _median(values: Sequence[float], digits: int) -> str:
     return f"{statistics.median(values):.{digits}f}" if values else "—"
 
 
+def _trials_to_pass(runs: Sequence[Figures]) -> str:
+    """The median scored trials to ``PASS``, a seed that never passed counting as more than any that did
+    (so the median is '>N' when half or more never passed)."""
+    if not runs:
+        return "—"
+    reached = sorted(f.to_pass for f in runs if f.to_pass is not None)
+    never = len(runs) - len(reached)
+    ordered: list[int | None] = [*reached, *([None] * never)]
+    middle = ordered[(len(ordered) - 1) // 2 : len(ordered) // 2 + 1]
+    if any(value is None for value in middle):
+        return f">{max(reached)}" if reached else "never"
+    return f"{statistics.median(v for v in middle if v is not None):.0f}"
+
+
 def table(chosen: Sequence[Variant], figures: Iterable[Figures]) -> str:
     """The markdown table: a row per variant, in ``chosen``'s order; a cell with no runs is '—'."""
     by: dict[tuple[str, str], list[Figures]] = {}
@@ -167,7 +233,10 @@ def table(chosen: Sequence[Variant], figures: Iterable[Figures]) -> str:
         "Variant",
         f"DMTS seeds ≥ {PASS}",
         "DMTS median last-20",
+        "DMTS mean final-stage accuracy",
+        f"DMTS median trials to {PASS}",
         "DMTS median created",
+        "DMTS median conjunctions",
         *(f"{other} median last-20" for other in OTHERS),
     ]
     rows = []
@@ -178,7 +247,10 @@ def table(chosen: Sequence[Variant], figures: Iterable[Figures]) -> str:
             f"`{variant.name}`",
             f"{passed}/{len(dmts)}" if dmts else "—",
             _median([f.accuracy for f in dmts], 3),
+            f"{statistics.fmean(f.stage_accuracy for f in dmts):.3f}" if dmts else "—",
+            _trials_to_pass(dmts),
             _median([f.created for f in dmts], 0),
+            _median([f.conjunctions for f in dmts], 0),
         ]
         row += [_median([f.accuracy for f in by.get((variant.name, other), [])], 3) for other in OTHERS]
         rows.append(row)

@@ -39,45 +39,79 @@ def test_a_variant_per_reading_of_the_preset_beside_the_default_and_the_whole_pr
 
 
 @pytest.mark.parametrize("variant", departures.variants(), ids=lambda v: v.name)
-def test_each_variants_overrides_set_the_papers_value(variant: Any) -> None:
-    """The overrides, parsed as ``--set`` parses them, give the paper's value (null and false included)."""
+def test_each_variant_flips_only_its_own_reading(variant: Any) -> None:
+    """The overrides, parsed as ``--set`` parses them (null and false included), move the variant's own reading
+    away from the default, to the paper's or to skinnerlab's alternative, and leave the others as they are;
+    ``preset=paper`` gives every paper reading."""
     subject = load_protocol(ROOT / "protocols" / "dmts.yaml", variant.overrides).protocol.subject
-    paper = departures.flat(PAPER_PRESET)
-    for key, value in paper.items():
+    for key, value in departures.flat(PAPER_PRESET).items():
         node = subject
         for part in key.split("."):
             node = getattr(node, part)
         name = variant.name
-        if name == "preset=paper" or name.partition("=")[0] == key:
+        if name == "preset=paper":
             assert node == value, (name, key)
+        elif name.partition("=")[0] == key:
+            assert node != departures.default_value(key), (name, key)
+            assert node in (value, departures.ALTERNATIVES[key]), (name, key)
         else:
-            assert node != value, (name, key)  # only the variant's own reading departs from the default
+            assert node == departures.default_value(key), (name, key)
 
 
-def _figures(variant: str, protocol: str, accuracies: list[float], created: list[int]) -> list[object]:
+def test_every_reading_of_the_preset_has_an_alternative_that_differs_from_it() -> None:
+    paper = departures.flat(PAPER_PRESET)
+    assert set(departures.ALTERNATIVES) == set(paper)
+    assert all(departures.ALTERNATIVES[key] != value for key, value in paper.items())
+
+
+@pytest.mark.parametrize(
+    ("outcomes", "expected"),
+    [
+        (["correct"] * 20, (1.0, 1.0, 20)),
+        (["incorrect"] * 10 + ["correct"] * 20, (1.0, 20 / 30, 26)),  # at 26: 16 of the last 20 correct
+        (["omission", "correct"] * 10, (1.0, 1.0, 20)),  # omissions are not judged
+        (["incorrect", "correct"] * 15, (0.5, 0.5, None)),  # never reaches 0.8
+        (["correct"] * 19, (1.0, 1.0, None)),  # fewer than 20 trials: never judged
+    ],
+)
+def test_scored_figures(outcomes: list[str], expected: tuple[float, float, int | None]) -> None:
+    last, whole, to_pass = departures.scored_figures(outcomes)
+    assert (last, whole) == pytest.approx(expected[:2])
+    assert to_pass == expected[2]
+
+
+def _figures(
+    variant: str, protocol: str, accuracies: list[float], created: list[int], to_pass: list[int | None] | None = None
+) -> list[object]:
+    passes = to_pass or [None] * len(accuracies)
     return [
-        departures.Figures(variant, protocol, seed, accuracy, n)
-        for seed, (accuracy, n) in enumerate(zip(accuracies, created, strict=True))
+        departures.Figures(variant, protocol, seed, accuracy, n, accuracy - 0.1, reached, 10 * n)
+        for seed, (accuracy, n, reached) in enumerate(zip(accuracies, created, passes, strict=True))
     ]
 
 
 def test_the_table_on_synthetic_figures() -> None:
     chosen = [departures.Variant("default", ()), departures.Variant("picks_on_tie=2", ("subject.picks_on_tie=2",))]
     figures = [
-        *_figures("default", "dmts", [0.95, 0.8, 0.79, 1.0], [400, 500, 450, 300]),
+        *_figures("default", "dmts", [0.95, 0.8, 0.79, 1.0], [400, 500, 450, 300], [30, 60, None, 20]),
         *_figures("default", "barpress", [1.0, 0.5, 0.9], [1, 1, 1]),
         *_figures("default", "toysort", [0.6, 0.7], [1, 1]),
-        *_figures("picks_on_tie=2", "dmts", [0.1, 0.85, 0.5], [800, 700, 900]),
+        *_figures("picks_on_tie=2", "dmts", [0.1, 0.85, 0.5], [800, 700, 900], [None, 40, None]),
         # no barpress or toysort runs for this variant: '—'
     ]
     lines = departures.table(chosen, reversed(figures)).splitlines()
-    assert lines[0].startswith("| Variant | DMTS seeds ≥ 0.8 | DMTS median last-20 | DMTS median created |")
+    assert lines[0].startswith(
+        "| Variant | DMTS seeds ≥ 0.8 | DMTS median last-20 | DMTS mean final-stage accuracy "
+        "| DMTS median trials to 0.8 | DMTS median created | DMTS median conjunctions |"
+    )
     assert lines[0].endswith("| barpress median last-20 | toysort median last-20 |")
-    assert lines[1] == "|:---|---:|---:|---:|---:|---:|"
-    # default: 0.8, 0.95 and 1.0 pass (0.79 does not); median of 0.79, 0.8, 0.95, 1.0 = 0.875;
+    assert lines[1] == "|:---|---:|---:|---:|---:|---:|---:|---:|---:|"
+    # default: 0.8, 0.95 and 1.0 pass (0.79 does not); median of 0.79, 0.8, 0.95, 1.0 = 0.875; the stage
+    # accuracies are 0.1 lower (mean 0.785); trials to pass 20, 30, 60, never: median of 30 and 60 = 45;
     # created median 425; barpress median 0.9; toysort median 0.65
-    assert lines[2] == "| `default` | 3/4 | 0.875 | 425 | 0.900 | 0.650 |"
-    assert lines[3] == "| `picks_on_tie=2` | 1/3 | 0.500 | 800 | — | — |"
+    assert lines[2] == "| `default` | 3/4 | 0.875 | 0.785 | 45 | 425 | 4250 | 0.900 | 0.650 |"
+    # two of three never passed: the median is beyond the one that did
+    assert lines[3] == "| `picks_on_tie=2` | 1/3 | 0.500 | 0.383 | >40 | 800 | 8000 | — | — |"
     assert len(lines) == 4
 
 
@@ -100,9 +134,10 @@ def test_the_sensitivity_variants_move_one_number_each() -> None:
         else:
             node: Any = changed.subject
             for part in key.split("."):
-                node = getattr(node, part)
+                node = node[part] if isinstance(node, dict) else getattr(node, part)
             assert str(node).lower() == value
             assert changed.stages == default.stages
+            assert changed.subject != default.subject
 
 
 def test_a_dmts_only_variant_runs_on_dmts_alone() -> None:
@@ -127,4 +162,5 @@ def test_one_real_run_measures_its_trials_and_predictors() -> None:
     job = ("preset=paper", ("subject.preset=paper",), "barpress", 100)
     first = departures.run_one(job)
     assert 0.0 <= first.accuracy <= 1.0 and first.created > 0
+    assert first.conjunctions > 0  # the learner's registry was read
     assert departures.run_one(job) == first
