@@ -32,6 +32,7 @@ __all__ = [
     "SkinnerlabError",
     "SubjectError",
     "TraceError",
+    "TrainerError",
     "UnavailableSubjectError",
     "did_you_mean",
 ]
@@ -146,6 +147,11 @@ class SubjectError(SkinnerlabError):
 
 class ScriptError(SkinnerlabError):
     """A scripted action that is not available when its turn comes."""
+
+
+class TrainerError(SkinnerlabError):
+    """A person's action that cannot be done (no trainer reinforcer, no such device), or a line of a trainer
+    script that is wrong (``FILE:LINE:COL: ...``)."""
 
 
 # --- traces -------------------------------------------------------------------------------------

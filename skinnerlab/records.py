@@ -28,12 +28,16 @@ __all__ = [
     "RunRecord",
     "StageRecord",
     "StepRecord",
+    "TrainerAction",
+    "TrainerRecord",
     "TrialRecord",
 ]
 
 Outcome = Literal["correct", "incorrect", "omission"]
 StageEnd = Literal["trials", "criterion", "breakpoint", "steps", "regress", "max_steps", "interrupted", "script"]
 RunEnd = Literal["completed", "max_steps", "interrupted", "script"]
+TrainerAction = Literal["reinforce", "set", "next-stage", "quit"]
+"""What a human trainer can do between steps (§4.2's button, and the keys of ``skinnerlab train``)."""
 
 Chosen = Literal[
     "predictor", "request", "clueless", "exploration", "greedy", "policy", "random", "script", "external", "idle"
@@ -216,6 +220,23 @@ class ReinforcerRecord(Record):
     reason: str = ""
 
 
+class TrainerRecord(Record):
+    """What a human trainer did just before step ``t`` (``skinnerlab train``, or a replayed script).
+
+    ``reinforce`` delivers the protocol's trainer reinforcer, received at ``t`` when the action
+    rewarded was ``t - 1``'s (§4.2: an action at t is rewarded at t+1); ``set`` sets a device
+    (``arguments``: the device and its state); ``next-stage`` ends the stage in progress at the end
+    of step ``t`` (its StageRecord's reason is ``criterion``: the trainer's judgment); ``quit`` ends
+    the run before step ``t`` (its RunRecord's reason is ``interrupted``). Replaying these records
+    with the same protocol and seed gives the same trace, byte for byte.
+    """
+
+    topic: ClassVar[str] = "/trainer"
+
+    action: TrainerAction
+    arguments: list[str] = Field(default_factory=list, description="'set': the device and its new state.")
+
+
 class RunRecord(Record):
     """The end of the run (the last record of a finished trace)."""
 
@@ -235,4 +256,5 @@ RECORD_TYPES: tuple[type[Record], ...] = (
     PredictorRecord,
     ReinforcerRecord,
     RunRecord,
+    TrainerRecord,
 )

@@ -12,6 +12,7 @@ gives the same trial sequence whatever subject runs). No I/O and no waiting: rec
 from __future__ import annotations
 
 import random
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple, cast
 
@@ -102,7 +103,8 @@ class Engine:
     - :meth:`set_device` sets a device before the coming step is observed (a trainer's button
       pressed by hand, a toy presented), and :meth:`end` ends the run now (a quit), closing its
       records as a Ctrl-C does. The trainer's own choices (moving to the next stage, a stage left
-      to a person) are :class:`~skinnerlab.engine.trainer.Trainer`'s, reached as ``engine.trainer``.
+      to a person) are :class:`~skinnerlab.engine.trainer.Trainer`'s, reached as ``engine.trainer``;
+      :class:`~skinnerlab.engine.manual.ManualTrainer` presses these keys for a person and records each.
     """
 
     box: BoxSimulator
@@ -248,18 +250,25 @@ class Engine:
         self._close_if_over()
         return record
 
-    def run(self) -> RunEnding:
+    def run(self, between: Callable[[], None] | None = None) -> RunEnding:
         """Step the run to its end, as Mesa's ``Model.run_model`` does; a Ctrl-C ends it (:meth:`end`).
 
-        A Ctrl-C that comes while the closing records are being written is not caught: the run
-        is then left unclosed, as it always was.
+        ``between`` is called before each step (a person's recorded presses, replayed: it may set
+        devices, ask for the next stage, or end the run). A Ctrl-C that comes while the closing
+        records are being written is not caught: the run is then left unclosed, as it always was.
         """
         if not self._started:
             raise RuntimeError(self._reset_needed("call Engine.run()"))
         step = self._step  # the step without a StepOutcome each time
         try:
-            while self._running:
-                step(None)
+            if between is None:
+                while self._running:
+                    step(None)
+            else:
+                while self._running:
+                    between()
+                    if self._running:
+                        step(None)
         except KeyboardInterrupt:
             if self._closing:
                 raise
@@ -366,13 +375,15 @@ def simulate(
     seed: int = 0,
     subject: Subject | None = None,
     max_steps: int | None = None,
+    between: Callable[[Engine], None] | None = None,
 ) -> RunEnding:
     """Run ``protocol`` with ``subject`` (default: the protocol's) and send every record to ``sink``.
 
     Ends when the last stage ends, at ``max_steps`` (which replaces the protocol's limit, up or
     down; without it, at the protocol's), when a script runs out, or on Ctrl-C; in every case the
-    open trial and stage are closed and a RunRecord written, so the trace is complete.
+    open trial and stage are closed and a RunRecord written, so the trace is complete. ``between``
+    is given the engine before each step (a replayed trainer's presses: :mod:`skinnerlab.engine.manual`).
     """
     engine = Engine(protocol, sink, seed=seed, subject=subject, max_steps=max_steps)
     engine.reset()
-    return engine.run()
+    return engine.run(None if between is None else lambda: between(engine))

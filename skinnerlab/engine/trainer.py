@@ -4,8 +4,9 @@ It decides when a trial starts and ends, draws its variables (with correction tr
 side bias), runs the inter-trial interval and its contingencies (``between``:
 :mod:`skinnerlab.engine.between_trials`), keeps the stage's phase-schedule machines, delivers free
 reinforcers, withholds contingencies in extinction, and ends a stage on its trial count, step limit,
-criterion or breakpoint (:mod:`skinnerlab.engine.criterion`), or goes back a stage when the subject
-stalls. It emits trial and stage records; it never touches a file.
+criterion or breakpoint (:mod:`skinnerlab.engine.criterion`) or at a person's word (a manual stage's
+"next stage", §4.2), or goes back a stage when the subject stalls. It emits trial and stage records; it
+never touches a file.
 """
 
 from __future__ import annotations
@@ -73,6 +74,7 @@ class Trainer:
         self._iti_bindings: dict[str, str] = {}  # the last trial's variables, for its interval drawn again
         self._stage_effects_from = 0  # where this step's assignments by the stage in progress begin
         self._counted = [(operanda_of(s, protocol.box), components_of(s)) for s in protocol.stages]
+        self._by_hand = False  # a person asked for the next stage (§4.2): the stage ends at the next step's end
 
     # -- what the engine reads each step --------------------------------------------------------
 
@@ -101,6 +103,11 @@ class Trainer:
         return self.progress.withheld_reinforcers if self.progress is not None else frozenset()
 
     # -- the run --------------------------------------------------------------------------------
+
+    def end_stage_by_hand(self) -> None:
+        """End the stage in progress at the end of the coming step, at a person's word (``skinnerlab train``):
+        its open trial ends with it, and its StageRecord's reason is ``criterion`` (the trainer's judgment)."""
+        self._by_hand = True
 
     def begin(self, situation: Situation, assignments: list[tuple[str, str]]) -> list[Record]:
         """Start the first stage (and its first trial) before step 0; returns the records of its start."""
@@ -161,6 +168,7 @@ class Trainer:
                 and progress.stage.trial is not None
                 and not self._out_of_steps(progress)
                 and not self._criterion_met(progress)
+                and not self._by_hand
             ):
                 self._start_trial(t + 1, situation, assignments)
         if progress.free_in is not None:
@@ -177,6 +185,8 @@ class Trainer:
         stage = progress.stage
         if stage.steps is not None and progress.steps >= stage.steps and self.progress is progress:
             self._end_stage_now(t, "steps", situation, assignments, records)
+        if self._by_hand and self.progress is progress:
+            self._end_stage_now(t, "criterion", situation, assignments, records)
         if component is not None and self.progress is progress:  # not for a stage that ended at t
             records.append(component)
         return self._filtered(records, assignments)
@@ -303,7 +313,12 @@ class Trainer:
         if reason is not None:
             records.extend(self._end_stage(t, reason, situation, assignments))
             return True
-        if self.iti_remaining <= 0 and not self._out_of_steps(progress) and not self._criterion_met(progress):
+        if (
+            self.iti_remaining <= 0
+            and not self._out_of_steps(progress)
+            and not self._criterion_met(progress)
+            and not self._by_hand
+        ):
             self._start_trial(t + 1, situation, assignments)
         return False
 
@@ -327,6 +342,7 @@ class Trainer:
         assert progress is not None
         measures = self._measures_record(t)
         record = self._stage_record(t, reason)
+        self._by_hand = False  # asked of the stage that ends now, whatever ended it
         self._filtered([], assignments)  # this step's effects so far belong to the ending stage
         self._stage_effects_from = len(assignments)
         self.stages_completed += 1

@@ -28,11 +28,13 @@ def _check_stage_ending(stage: Stage, loc: Loc) -> Iterator[Finding]:
 
     A free-operant stage (a ``schedule``) ends on its ``steps``; a ``breakpoint`` ends a stage by itself
     (a progressive-ratio session ends at its breakpoint); the other criteria need a cap (``trials`` or
-    ``steps``), as they may never be met.
+    ``steps``), as they may never be met. A ``trainer: manual`` stage ends when the person says (§4.2).
     """
     criterion = stage.criterion
     breakpoint = criterion is not None and criterion.breakpoint is not None
-    if stage.schedule is not None and stage.trial is None and stage.steps is None and not breakpoint:
+    if stage.trainer == "manual":
+        pass  # the person's "next stage" ends it, whatever else it has
+    elif stage.schedule is not None and stage.trial is None and stage.steps is None and not breakpoint:
         message = (
             f"free-operant stage '{stage.name}' never ends: give 'steps' (a session's length) "
             "or a criterion's 'breakpoint'"
@@ -48,6 +50,8 @@ def _check_stage_ending(stage: Stage, loc: Loc) -> Iterator[Finding]:
         yield Finding((*loc, "trials"), f"stage '{stage.name}' has no 'trial' structure, so it needs 'steps'")
     if stage.trial is None:
         for key in ("trials", "correction", "regress"):
+            if stage.trainer == "manual":
+                break  # the manual stage's own check says why these do not belong there
             if getattr(stage, key) is not None and not (key == "trials" and stage.steps is None):
                 message = f"stage '{stage.name}' has '{key}' but no 'trial' structure"
                 yield Finding((*loc, key), message, at_key=True)

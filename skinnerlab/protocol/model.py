@@ -65,6 +65,26 @@ last ``window`` steps, once that many have run) at every step, so they also end 
 primary reinforcer (Richardson & Roberts 1996); it is the one criterion that lets a stage without
 ``trials`` or ``steps`` end. A stage ended by a criterion mid-trial closes the trial at that step.
 
+Trained by hand (§4.2, and Sniffy the Virtual Rat's "reinforce" button): ``skinnerlab train`` runs a
+protocol live and lets a person reinforce now, set any device, move to the next stage or quit, each
+recorded on the trace's ``/trainer`` topic (``run --trainer-script`` replays them). Its rules:
+
+- a stage with ``trainer: manual`` leaves its contingencies entirely to the person: it has no
+  ``trial``, ``schedule``, ``free_reinforcement``, ``trials``, ``correction``, ``regress`` or
+  ``detection``, and ends on its ``steps``, a per-step ``criterion`` (``reinforcers``,
+  ``response_rate``, ``breakpoint``), or the person's "next stage" (its StageRecord's reason is then
+  ``criterion``: the trainer's judgment); without any of these it runs until the person ends it (or
+  the protocol's ``max_steps``);
+- "reinforce now" delivers the protocol's *trainer reinforcer*: the reinforcer marked
+  ``trainer: true`` (at most one), or else the only reinforcer whose ``when`` is one ``DEVICE =
+  STATE`` with ``delay: 0`` (toysort's trainer button). It sets that device to that state before the
+  coming step, so the reinforcer is received at that step when the subject is where it is collected
+  (anywhere without ``at``): pressed while step t's action is shown, it is received at t+1 (§4.2). A
+  reinforcer marked ``trainer: true`` must have such a ``when`` and ``delay: 0``; its device should
+  revert (``reverts: {after: 1, to: ...}``), or the reinforcer keeps being delivered;
+- any stage may be driven by hand as well: "next stage" ends any stage (an open trial with it) at
+  the end of the coming step, and the keys work in stages with contingencies of their own.
+
 The models are strict (unknown keys are errors) and immutable; expressions are parsed on load
 (see :mod:`skinnerlab.language.expression`).
 
@@ -99,7 +119,7 @@ from pydantic import (
 from pydantic_core import InitErrorDetails, PydanticCustomError, ValidationError
 
 from skinnerlab.errors import NotationError
-from skinnerlab.language.expression import Condition, Fixed
+from skinnerlab.language.expression import Condition, Equals, Fixed
 from skinnerlab.language.fields import (
     SYNTAX_ERROR_TYPE,
     ConditionField,
@@ -220,6 +240,20 @@ class Reinforcer(_Model):
         description="What receiving it is worth to a reward-learning subject (Q-learning, a Gymnasium agent); "
         "the skinnerbot does not weigh reinforcers.",
     )
+    trainer: bool = Field(
+        False,
+        exclude_if=lambda value: value is False,  # absent from protocols that do not say, as before
+        description="The human trainer's reinforcer: what 'reinforce now' in 'skinnerlab train' delivers (§4.2). "
+        "Its 'when' must be one 'DEVICE = STATE' and its delay 0.",
+    )
+
+    def press(self) -> tuple[str, str] | None:
+        """The device and state that deliver it when set by hand: its ``when`` if that is one
+        ``DEVICE = STATE`` (no variables, not ``!=``), else None."""
+        when = self.when
+        if isinstance(when, Equals) and not when.negated and not when.left.is_variable and not when.right.is_variable:
+            return when.left.text, when.right.text
+        return None
 
 
 class Box(_Model):
@@ -254,6 +288,18 @@ class Box(_Model):
             else:
                 expanded[pattern] = condition
         return expanded
+
+    def trainer_reinforcer(self) -> tuple[Predicate, str, str] | None:
+        """The reinforcer "reinforce now" delivers, with the device and state that deliver it: the one
+        marked ``trainer: true``, else the only one whose ``when`` is one ``DEVICE = STATE`` with delay 0
+        (see the module docstring); None when there is no such reinforcer."""
+        marked = [(p, r) for p, r in self.reinforcers.items() if r.trainer]
+        candidates = marked or [(p, r) for p, r in self.reinforcers.items() if r.delay == 0 and r.press() is not None]
+        if len(candidates) != 1:
+            return None
+        predicate, reinforcer = candidates[0]
+        press = reinforcer.press()
+        return None if press is None else (predicate, *press)
 
     def percept_predicates(self) -> set[Predicate]:
         """Every predicate the subject can perceive: stimuli, locations and reinforcers."""
@@ -553,6 +599,12 @@ class Stage(_Model):
     extinction: Extinction | None = None
     schedule: StageSchedule | None = Field(None, description="A free-operant stage's schedule of reinforcement.")
     detection: Detection | None = Field(None, description="Report hits, false alarms and d' by this trial variable.")
+    trainer: Literal["manual"] | None = Field(
+        None,
+        exclude_if=lambda value: value is None,  # absent from protocols that do not say, as before
+        description="'manual': the stage's contingencies are a person's, pressing keys in 'skinnerlab train' "
+        "(§4.2); it ends on its 'steps', a per-step criterion or the person's 'next stage'.",
+    )
 
 
 class Protocol(_Model):

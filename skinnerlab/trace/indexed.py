@@ -46,6 +46,7 @@ from skinnerlab.records import (
     RunRecord,
     StageRecord,
     StepRecord,
+    TrainerRecord,
     TrialRecord,
 )
 from skinnerlab.trace.chunks import MAX_CHUNK_BYTES, ChunkFile, ChunkRef
@@ -109,6 +110,8 @@ class IndexedTrace:
     """Each ended stage's response measures (one per StageRecord, just before it)."""
     components: list[ComponentRecord] = field(default_factory=list)
     """The schedule components in force, each from its ``t`` on."""
+    trainer: list[TrainerRecord] = field(default_factory=list)
+    """What a human trainer did (``skinnerlab train``), each just before its step."""
     run: RunRecord | None = None
     complete: bool = False
     warnings: list[str] = field(default_factory=list)
@@ -169,7 +172,16 @@ def with_trace(
 
 
 _EAGER = frozenset(
-    cls.topic for cls in (StageRecord, PredictorRecord, ReinforcerRecord, MeasuresRecord, ComponentRecord, RunRecord)
+    cls.topic
+    for cls in (
+        StageRecord,
+        PredictorRecord,
+        ReinforcerRecord,
+        MeasuresRecord,
+        ComponentRecord,
+        TrainerRecord,
+        RunRecord,
+    )
 )
 """The topics read whole when a trace is opened (steps and trials are read when asked for)."""
 
@@ -305,6 +317,7 @@ def _read_index(file: ChunkFile) -> IndexedTrace:
         ReinforcerRecord: trace.reinforcers,
         MeasuresRecord: trace.measures,
         ComponentRecord: trace.components,
+        TrainerRecord: trace.trainer,
     }
     topics = {channel.id: channel.topic for channel in channels.values()}
     with _gc_paused():

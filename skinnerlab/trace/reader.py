@@ -57,6 +57,7 @@ from skinnerlab.records import (
     RunRecord,
     StageRecord,
     StepRecord,
+    TrainerRecord,
     TrialRecord,
 )
 from skinnerlab.trace.layout import MAGIC
@@ -105,6 +106,8 @@ class Trace:
     """Each ended stage's response measures (one per StageRecord, just before it)."""
     components: list[ComponentRecord] = field(default_factory=list)
     """The schedule components in force, each from its ``t`` on."""
+    trainer: list[TrainerRecord] = field(default_factory=list)
+    """What a human trainer did (``skinnerlab train``), each just before its step."""
     run: RunRecord | None = None
     complete: bool = False
     warnings: list[str] = field(default_factory=list)
@@ -150,6 +153,7 @@ def read_trace(path: Path | str) -> Trace:
         ReinforcerRecord: trace.reinforcers,
         MeasuresRecord: trace.measures,
         ComponentRecord: trace.components,
+        TrainerRecord: trace.trainer,
     }
     for record in records:
         kind = by_kind.get(type(record))

@@ -18,10 +18,10 @@ from typing import IO, cast
 from mcap.well_known import MessageEncoding, SchemaEncoding
 
 from skinnerlab.errors import TraceError
-from skinnerlab.records import RECORD_TYPES, Record, StepRecord
+from skinnerlab.records import RECORD_TYPES, Record, StepRecord, TrainerRecord
 from skinnerlab.trace.layout import SEQUENCE_MODULUS, SplitWriter
 
-__all__ = ["NS_PER_STEP", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
+__all__ = ["NS_PER_STEP", "ON_FIRST_USE", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
 
 NS_PER_STEP = 1_000_000_000
 """Log time of step ``t`` is ``t * NS_PER_STEP`` nanoseconds by default: one simulated step is one second.
@@ -31,6 +31,11 @@ as ``step_ns``, so that any MCAP viewer's time axis is the protocol's."""
 
 SCHEMA_PREFIX = "skinnerlab."
 """Schema names are ``skinnerlab.<RecordClass>``."""
+
+ON_FIRST_USE: frozenset[type[Record]] = frozenset({TrainerRecord})
+"""Record types whose schema and channel are registered when the first such record is written, not
+up front: a run without a human trainer has no ``/trainer`` channel, so its trace is the same bytes
+as before the trainer's records existed."""
 
 
 def library_name() -> str:
@@ -84,12 +89,8 @@ class TraceWriter:
                 self._writer.add_attachment(create_time=0, log_time=0, name=name, media_type=media_type, data=data)
             self._channels: dict[type[Record], int] = {}
             for cls in RECORD_TYPES:
-                schema_id = self._writer.register_schema(
-                    name=SCHEMA_PREFIX + cls.__name__, encoding=SchemaEncoding.JSONSchema, data=schema_bytes(cls)
-                )
-                self._channels[cls] = self._writer.register_channel(
-                    topic=cls.topic, message_encoding=MessageEncoding.JSON, schema_id=schema_id
-                )
+                if cls not in ON_FIRST_USE:
+                    self._register(cls)
         except BaseException:
             self._stream.close()
             raise
@@ -103,7 +104,9 @@ class TraceWriter:
         cls = type(record)
         channel = self._channels.get(cls)
         if channel is None:
-            raise TypeError(f"not a record type of the trace: {cls.__name__}")
+            if cls not in ON_FIRST_USE:
+                raise TypeError(f"not a record type of the trace: {cls.__name__}")
+            channel = self._register(cls)
         t = record.t
         if t < 0:
             raise ValueError(f"a record's t cannot be negative: {cls.__name__} at t={t}")
@@ -119,6 +122,16 @@ class TraceWriter:
             sequence=self.count % SEQUENCE_MODULUS,
         )
         self.count += 1
+
+    def _register(self, cls: type[Record]) -> int:
+        """Register the schema and channel of a record type; its channel id."""
+        schema_id = self._writer.register_schema(
+            name=SCHEMA_PREFIX + cls.__name__, encoding=SchemaEncoding.JSONSchema, data=schema_bytes(cls)
+        )
+        channel = self._channels[cls] = self._writer.register_channel(
+            topic=cls.topic, message_encoding=MessageEncoding.JSON, schema_id=schema_id
+        )
+        return channel
 
     def write_all(self, records: Sequence[Record]) -> None:
         """Append several records in order."""

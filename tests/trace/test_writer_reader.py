@@ -22,6 +22,7 @@ from skinnerlab.records import (
     RunRecord,
     StageRecord,
     StepRecord,
+    TrainerRecord,
     TrialRecord,
 )
 from skinnerlab.trace import TraceWriter, iter_records, read_trace
@@ -64,6 +65,7 @@ def every_record_type() -> list[Record]:
         step(1),
         ReinforcerRecord(t=1, event="acquired", reinforcer="HEAR(pump)", level=1, reason="predicts water"),
         step(2, percepts=["AT(ß-corner)", 'SEE("odd" \\ name)']),
+        TrainerRecord(t=2, action="set", arguments=["light", "on"]),
         TrialRecord(
             t=2, stage="dmts", trial=1, index=1, start=0, outcome="correct", choice="switch1", variables={"s": "1"}
         ),
