@@ -150,8 +150,11 @@ class ScriptError(SkinnerlabError):
 
 
 class TrainerError(SkinnerlabError):
-    """A person's action that cannot be done (no trainer reinforcer, no such device), or a line of a trainer
-    script that is wrong (``FILE:LINE:COL: ...``)."""
+    """A person's action that cannot be done, or a trainer script's line that is wrong.
+
+    No trainer reinforcer to deliver, no such device or state, the run over; a script's faults come as
+    ``FILE:LINE:COL: ...``.
+    """
 
 
 # --- traces -------------------------------------------------------------------------------------

@@ -24,24 +24,32 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from skinnerlab.engine import ListSink, NullSink, RecordSink, simulate
-from skinnerlab.errors import SkinnerlabError, TraceError, did_you_mean
+from skinnerlab.engine.manual import ManualTrainer, Replay, check_trainer_action, parse_trainer_script
+from skinnerlab.errors import SkinnerlabError, TraceError, TrainerError, did_you_mean
 from skinnerlab.language.limits import MAX_INTEGER, shown_number
 from skinnerlab.language.schedule import ONE_SECOND, to_nanoseconds
 from skinnerlab.outputs import check_output, clear_partial, partial_path
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override
-from skinnerlab.protocol.model import Protocol
-from skinnerlab.records import PredictorRecord, Record, StageRecord, StepRecord
+from skinnerlab.protocol.model import Box, Protocol
+from skinnerlab.records import PredictorRecord, Record, StageRecord, StepRecord, TrainerRecord
 from skinnerlab.subjects import SUBJECT_KINDS, UnavailableSubjectError
+from skinnerlab.trace.layout import MAGIC as MCAP_MAGIC
 from skinnerlab.trace.ownership import TRACE_FORMAT, is_skinnerlab_trace
+
+if TYPE_CHECKING:
+    from skinnerlab.trace import TraceWriter
 
 __all__ = [
     "TRACE_FORMAT",
+    "LiveRun",
     "RunResult",
     "StageFigures",
     "applied_max_steps",
     "default_trace_path",
+    "load_trainer_script",
     "run_protocol",
     "trace_metadata",
 ]
@@ -75,6 +83,8 @@ class RunResult:
     stages: list[StageFigures] = field(default_factory=list)
     trace: Path | None = None
     records: list[Record] | None = None  # every record, when asked for with keep_records=True
+    quit: bool = False  # a replayed trainer quit (reason "interrupted", but no Ctrl-C)
+    trainer_left: int = 0  # a replayed trainer's actions after the run had ended, not applied
 
     @property
     def completed(self) -> bool:
@@ -183,6 +193,7 @@ def run_protocol(
     progress: Callable[[Record], None] | None = None,
     keep_records: bool = False,
     keep_interrupted: bool = True,
+    trainer_script: str | Path | None = None,
 ) -> RunResult:
     """Run a protocol file (or an already loaded protocol) and write its trace.
 
@@ -193,7 +204,10 @@ def run_protocol(
     so a run that raises leaves no trace and any older one untouched. An existing file is
     replaced only with ``force`` and only if it is a skinnerlab trace (never the protocol file).
     A run ended by Ctrl-C keeps its trace of the steps so far, unless ``keep_interrupted`` is
-    false (a batch runs that seed again instead).
+    false (a batch runs that seed again instead). ``trainer_script`` replays a person's actions
+    (``skinnerlab train``): a file of ``step: action`` lines (:mod:`skinnerlab.engine.manual`) or a
+    trace, whose ``/trainer`` records are replayed with its seed unless ``seed`` is given; the same
+    protocol, seed and actions give the same trace, byte for byte.
     """
     extra: list[Override] = [_subject_override(subject)] if subject is not None else []
     extra.extend(parse_override(o) if isinstance(o, str) else o for o in overrides)
@@ -206,6 +220,11 @@ def run_protocol(
     else:
         loaded = load_protocol(protocol, extra)
     model = loaded.protocol
+    replay: Replay | None = None
+    if trainer_script is not None:
+        actions, recorded_seed = load_trainer_script(trainer_script, model.box)
+        replay = Replay(actions)
+        seed = recorded_seed if seed is None and recorded_seed is not None else seed
     seed = model.seed if seed is None else seed
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_INTEGER:
         shown = shown_number(str(seed)) if isinstance(seed, int) else repr(seed)
@@ -214,30 +233,15 @@ def run_protocol(
     records = ListSink() if keep_records else None
     path: Path | None = None
     if trace:
-        from skinnerlab.trace import TraceWriter  # the only layer that knows MCAP
-
         path = Path(out) if out is not None else default_trace_path(model, seed, subject is not None, Path(runs))
         inputs = [(Path(loaded.filename), "the protocol file")]
-        check_output(path, force=force, what="a trace", ours=is_skinnerlab_trace, inputs=inputs, error=TraceError)
-        partial = partial_path(path)
-        try:
-            clear_partial(partial, is_skinnerlab_trace, TraceError)
-        except OSError as error:
-            raise TraceError(f"cannot write {partial}: {error.strerror or error}") from None
-        attachments = [
-            ("protocol.yaml", "application/yaml", loaded.text.encode("utf-8")),
-            ("protocol.resolved.json", "application/json", model.model_dump_json(indent=2).encode("utf-8")),
-        ]
-        writer = TraceWriter(
-            partial,
-            metadata=trace_metadata(loaded, seed, max_steps),
-            attachments=attachments,
-            ns_per_step=to_nanoseconds(loaded.protocol.step),
-        )
+        if trainer_script is not None:
+            inputs.append((Path(trainer_script), "the trainer script"))
+        partial, writer = _open_trace(loaded, seed, max_steps, path, force, inputs)
         try:
             with writer:
                 tally = _Tally(_Both(writer, records) if records is not None else writer, progress)
-                ending = simulate(model, tally, seed=seed, max_steps=limit)
+                ending = simulate(model, tally, seed=seed, max_steps=limit, between=replay)
         except BaseException:
             _discard(partial)
             raise
@@ -247,7 +251,7 @@ def run_protocol(
             _commit(partial, path, force)
     else:
         tally = _Tally(records if records is not None else NullSink(), progress)
-        ending = simulate(model, tally, seed=seed, max_steps=limit)
+        ending = simulate(model, tally, seed=seed, max_steps=limit, between=replay)
     stages = [
         StageFigures(record, tally.created.get(record.stage, 0), tally.deleted.get(record.stage, 0))
         for record in ending.stages
@@ -261,7 +265,152 @@ def run_protocol(
         stages,
         path,
         records.records if records is not None else None,
+        quit=replay is not None and replay.applied > 0 and replay.records[replay.applied - 1].action == "quit",
+        trainer_left=len(replay.left) if replay is not None else 0,
     )
+
+
+def _open_trace(
+    loaded: LoadedProtocol,
+    seed: int,
+    max_steps: int | None,
+    path: Path,
+    force: bool,
+    inputs: list[tuple[Path, str]],
+) -> tuple[Path, TraceWriter]:
+    """Check that ``path`` may be written, and open its partial trace with the run's metadata and attachments."""
+    from skinnerlab.trace import TraceWriter  # the only layer that knows MCAP
+
+    check_output(path, force=force, what="a trace", ours=is_skinnerlab_trace, inputs=inputs, error=TraceError)
+    partial = partial_path(path)
+    try:
+        clear_partial(partial, is_skinnerlab_trace, TraceError)
+    except OSError as error:
+        raise TraceError(f"cannot write {partial}: {error.strerror or error}") from None
+    attachments = [
+        ("protocol.yaml", "application/yaml", loaded.text.encode("utf-8")),
+        ("protocol.resolved.json", "application/json", loaded.protocol.model_dump_json(indent=2).encode("utf-8")),
+    ]
+    writer = TraceWriter(
+        partial,
+        metadata=trace_metadata(loaded, seed, max_steps),
+        attachments=attachments,
+        ns_per_step=to_nanoseconds(loaded.protocol.step),
+    )
+    return partial, writer
+
+
+MAX_SCRIPT_BYTES = 16 * 1024 * 1024
+"""The largest trainer script read (a text file of ``step: action`` lines; a trace may be larger)."""
+
+
+def load_trainer_script(path: str | Path, box: Box) -> tuple[list[TrainerRecord], int | None]:
+    """A person's actions to replay, checked against ``box``, and the seed of the run they were recorded in.
+
+    ``path`` is a trainer script (``step: action`` lines, :mod:`skinnerlab.engine.manual`) or a trace,
+    whose ``/trainer`` records are the actions and whose ``run`` metadata gives the seed (None for a script).
+    """
+    path = Path(path)
+    try:
+        with path.open("rb") as stream:
+            head = stream.read(len(MCAP_MAGIC))
+            size = os.fstat(stream.fileno()).st_size
+    except OSError as error:
+        raise TrainerError(f"cannot read the trainer script {path}: {error.strerror or error}") from None
+    if head == MCAP_MAGIC:
+        from skinnerlab.trace import read_trace  # the only layer that knows MCAP
+
+        trace = read_trace(path)
+        for record in trace.trainer:
+            fault = check_trainer_action(record.action, record.arguments, box)
+            if fault is not None:
+                raise TrainerError(f"{path}: the trainer's action at step {record.t}: {fault[1]}")
+        seed = trace.run_metadata.get("seed", "")
+        return list(trace.trainer), int(seed) if seed.isascii() and seed.isdigit() else None
+    if size > MAX_SCRIPT_BYTES:
+        raise TrainerError(f"{path} is {size:,} bytes; a trainer script is at most {MAX_SCRIPT_BYTES:,}")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise TrainerError(f"{path} is not UTF-8 text (byte {error.start}): not a trainer script") from None
+    except OSError as error:
+        raise TrainerError(f"cannot read the trainer script {path}: {error.strerror or error}") from None
+    return parse_trainer_script(text, str(path), box), None
+
+
+class LiveRun:
+    """A run stepped from outside, by a person (``skinnerlab train``), whose trace is written as
+    :func:`run_protocol` writes one: the same metadata and attachments, ``NAME.partial`` renamed when
+    the run is closed, no file replaced that skinnerlab did not write. So a session replayed with
+    ``run_protocol(..., trainer_script=its_trace)`` gives the same bytes.
+
+    ``engine`` is the run (reset, at step 0), ``hands`` a person's actions on it, ``sink`` where its
+    records go (give ``watch`` to see each record too: the app's panels). Call :meth:`close` when done.
+    """
+
+    def __init__(
+        self,
+        protocol: str | Path | LoadedProtocol,
+        *,
+        seed: int | None = None,
+        out: str | Path | None = None,
+        force: bool = False,
+        runs: str | Path = DEFAULT_RUNS,
+        watch: Callable[[Record], None] | None = None,
+    ) -> None:
+        from skinnerlab.engine import Engine
+
+        loaded = protocol if isinstance(protocol, LoadedProtocol) else load_protocol(protocol)
+        model = loaded.protocol
+        seed = model.seed if seed is None else seed
+        if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_INTEGER:
+            raise SkinnerlabError(f"a seed is a whole number from 0 to {MAX_INTEGER:,}, not {seed!r}")
+        self.loaded, self.seed, self._force = loaded, seed, force
+        self.path = Path(out) if out is not None else default_trace_path(model, seed, False, Path(runs))
+        self._partial, self._writer = _open_trace(
+            loaded, seed, None, self.path, force, [(Path(loaded.filename), "the protocol file")]
+        )
+        self.sink: RecordSink = self._writer if watch is None else _Watched(self._writer, watch)
+        try:
+            self.engine = Engine(model, self.sink, seed=seed, max_steps=model.max_steps)
+            self.engine.reset()
+        except BaseException:
+            self._writer.close()
+            _discard(self._partial)
+            raise
+        self.hands = ManualTrainer(self.engine)
+        self.closed = False
+
+    def close(self) -> Path:
+        """End the run if it has not ended (as a quit: its trace is complete), finish the trace and rename
+        it to :attr:`path`; calling it again does nothing."""
+        if not self.closed:
+            self.closed = True
+            try:
+                if not self.engine.done:
+                    self.engine.end()
+            finally:
+                self._writer.close()
+            _commit(self._partial, self.path, self._force)
+        return self.path
+
+    def discard(self) -> None:
+        """Drop the trace (the session failed): the partial file is removed, any older trace left as it was."""
+        if not self.closed:
+            self.closed = True
+            self._writer.close()
+            _discard(self._partial)
+
+
+class _Watched:
+    """Writes every record to the trace, then shows it to ``watch``."""
+
+    def __init__(self, inner: RecordSink, watch: Callable[[Record], None]) -> None:
+        self.inner, self.watch = inner, watch
+
+    def write(self, record: Record) -> None:
+        self.inner.write(record)
+        self.watch(record)
 
 
 def _discard(partial: Path) -> None:

@@ -8,6 +8,7 @@ from skinnerlab.cli import protocol as _protocol  # noqa: F401
 from skinnerlab.cli import run as _run  # noqa: F401
 from skinnerlab.cli import schedule as _schedule  # noqa: F401
 from skinnerlab.cli import trace as _trace  # noqa: F401
+from skinnerlab.cli import train as _train  # noqa: F401
 from skinnerlab.cli.app import app
 
 __all__ = ["app", "main"]

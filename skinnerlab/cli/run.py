@@ -68,6 +68,15 @@ def run(
     force: Annotated[
         bool, typer.Option("--force", help="Replace an existing trace file (only a skinnerlab trace is ever replaced).")
     ] = False,
+    trainer_script: Annotated[
+        Path | None,
+        typer.Option(
+            "--trainer-script",
+            metavar="FILE",
+            help="Replay a person's actions (skinnerlab train): 'STEP: ACTION' lines (reinforce, set DEVICE STATE, "
+            "next-stage, quit; each after its step), or a trace, replayed with its seed unless --seed is given.",
+        ),
+    ] = None,
 ) -> None:
     """Run PROTOCOL with its subject, write an MCAP trace, and print each stage's figures."""
     from rich.console import Console
@@ -96,16 +105,21 @@ def run(
             force=force,
             max_steps=max_steps,
             progress=advance,
+            trainer_script=trainer_script,
         )
     Console(width=max(140, Console().width)).print(stage_table(result))
     if result.reason == "max_steps":
         limit = "--max-steps" if max_steps is not None else "the protocol's max_steps"
         print(f"stopped after {result.steps} steps ({limit}) before the last stage ended", file=sys.stderr)
+    elif result.quit:
+        print(f"the trainer quit after {result.steps} steps", file=sys.stderr)
     elif result.reason == "interrupted":
         print(f"interrupted after {result.steps} steps; the trace holds every step so far", file=sys.stderr)
     elif result.reason == "script":
         print(f"the script ran out after {result.steps} steps", file=sys.stderr)
+    if result.trainer_left:
+        print(f"warning: {result.trainer_left} of the trainer's actions came after the run ended", file=sys.stderr)
     if result.trace is not None:
         print(f"trace: {result.trace}   (view it: skinnerlab trace view {result.trace})")
-    if result.reason == "interrupted":
+    if result.reason == "interrupted" and not result.quit:
         raise typer.Exit(130)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from skinnerlab.errors import TraceError
-from skinnerlab.records import MeasuresRecord, PredictorRecord, StepRecord, TrialRecord
+from skinnerlab.records import MeasuresRecord, PredictorRecord, StepRecord, TrainerRecord, TrialRecord
 from skinnerlab.trace.analyses import (
     by_variable,
     detection_specs,
@@ -31,15 +31,19 @@ if TYPE_CHECKING:
 __all__ = [
     "MAX_VIEW_STEPS",
     "accuracy",
+    "devices_line",
     "figure5",
     "figure6",
+    "grouped_predictors",
     "initial_devices",
     "last_trials_of_stage",
     "predictors_alive",
     "predictors_table",
     "select_steps",
+    "step_line",
     "summary",
     "summary_table",
+    "trainer_line",
 ]
 
 LAST_TRIALS = 20
@@ -166,12 +170,27 @@ def figure5(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | 
             f"(trial {chosen[0].trial} is longer than {MAX_VIEW_STEPS:,} steps: its last {MAX_VIEW_STEPS:,} follow;"
             " --steps A:B shows others)"
         )
+    pressed: dict[int, list[TrainerRecord]] = {}
+    for record in trace.trainer:
+        pressed.setdefault(record.t, []).append(record)
     for step in chosen:
         lines.append(step_line(step))
-        changed = [f"{name}: {state}" for name, state in step.devices.items() if initial.get(name) != state]
+        changed = devices_line(step, initial)
         if changed:
-            lines.append("  " + "  ".join(changed))
+            lines.append(changed)
+        lines.extend(trainer_line(record) for record in pressed.get(step.t, ()))
     return "\n".join(lines)
+
+
+def devices_line(step: StepRecord, initial: dict[str, str]) -> str:
+    """The devices not in their ``initial`` state at a step, as Figure 5 shows them under it (empty if none)."""
+    changed = [f"{name}: {state}" for name, state in step.devices.items() if initial.get(name) != state]
+    return "  " + "  ".join(changed) if changed else ""
+
+
+def trainer_line(record: TrainerRecord) -> str:
+    """What a person did after a step (§4.2), under that step in Figure 5: ``  [trainer: reinforce]``."""
+    return "  [trainer: " + " ".join([record.action, *record.arguments]) + "]"
 
 
 def figure6(trace: Trace, *, trial: int | None = None, steps: tuple[int, int] | None = None) -> str:
@@ -215,6 +234,12 @@ def predictors_table(trace: Trace, *, at: int | None = None) -> str:
     for record in trace.predictors:
         if record.event == "created":
             order.setdefault(record.consequent, len(order))
+    return grouped_predictors(alive, order)
+
+
+def grouped_predictors(alive: Sequence[PredictorRecord], order: dict[str, int], *, width: int | None = None) -> str:
+    """The table of :func:`predictors_table` for these predictors (a live subject's, too), their consequents
+    in ``order`` (the others after them); within ``width`` characters, long predictors cut short with ``…``."""
     groups: dict[str, list[PredictorRecord]] = {}
     for record in sorted(alive, key=lambda r: order.get(r.consequent, len(order))):
         groups.setdefault(record.consequent, []).append(record)
@@ -222,6 +247,12 @@ def predictors_table(trace: Trace, *, at: int | None = None) -> str:
     header = ["id", "predictor", "applications", "successes", "merit", "demerit"]
     rows = {r.id: _predictor_row(r) for r in alive}
     widths = [max(len(row[column]) for row in [header, *rows.values()]) for column in range(len(header))]
+    excess = 0 if width is None else sum(widths) + 2 * len(widths) - width
+    if excess > 0:
+        widths[1] = max(widths[1] - excess, len(header[1]))
+        for row in rows.values():
+            if len(row[1]) > widths[1]:
+                row[1] = row[1][: widths[1] - 1] + "…"
 
     def format_row(row: Sequence[str]) -> str:
         cells = [row[0].rjust(widths[0]), row[1].ljust(widths[1])]
