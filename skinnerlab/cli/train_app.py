@@ -4,7 +4,8 @@ It drives the steppable :class:`~skinnerlab.engine.Engine` of a :class:`~skinner
 timer: each tick runs the steps the pace allows (bounded in time, so the screen never freezes and the engine
 never waits on it), and the keys act between steps through :class:`~skinnerlab.engine.manual.ManualTrainer`.
 The panels: the box (its places, where the subject is, every device's state), the step stream in Figure 5's
-notation, the live predictors grouped by consequent with merit and demerit (Figure 4), and a status line with
+notation (the full width: an action is at the end of its line), the live predictors grouped by consequent
+with merit and demerit (Figure 4), and a status line with
 the stage, trial and their figures. Every line is plain text, readable without colour; it fits 80x24.
 """
 
@@ -17,7 +18,6 @@ from typing import ClassVar
 
 from textual.app import App, ComposeResult
 from textual.binding import Binding, BindingType
-from textual.containers import Horizontal
 from textual.screen import ModalScreen
 from textual.timer import Timer
 from textual.widgets import Footer, Log, OptionList, Static
@@ -115,10 +115,9 @@ class TrainerApp(App[None]):
     TITLE = "skinnerlab train"
     ENABLE_COMMAND_PALETTE = False
     CSS = """
-    #status { height: 3; padding: 0 1; text-wrap: nowrap; text-overflow: ellipsis; }
-    #main { height: 1fr; }
-    #box { width: 26; height: 100%; border: solid $secondary; padding: 0 1; }
-    #stream { width: 1fr; border: solid $secondary; }
+    #status { height: 2; padding: 0 1; text-wrap: nowrap; text-overflow: ellipsis; }
+    #box { height: auto; max-height: 6; border: solid $secondary; padding: 0 1; }
+    #stream { height: 1fr; border: solid $secondary; }
     #predictors { height: 7; border: solid $secondary; padding: 0 1; text-wrap: nowrap; text-overflow: ellipsis; }
     """
     BINDINGS: ClassVar[list[BindingType]] = [
@@ -141,7 +140,7 @@ class TrainerApp(App[None]):
         feed.initial = dict(live.engine.box.initial_devices)
         self.pace = _START_PACE
         self.running = False
-        self.message = "paused: press space to run, s to take one step"
+        self.message = "space runs, s takes one step"
         self._due = 0.0  # steps owed to the pace since the last tick
         self._last_tick = time.monotonic()
         self._timer: Timer | None = None
@@ -150,9 +149,8 @@ class TrainerApp(App[None]):
 
     def compose(self) -> ComposeResult:
         yield Static(id="status", markup=False)
-        with Horizontal(id="main"):
-            yield Static(id="box", markup=False)
-            yield Log(id="stream", max_lines=_STREAM_LINES, auto_scroll=True)
+        yield Static(id="box", markup=False)
+        yield Log(id="stream", max_lines=_STREAM_LINES, auto_scroll=True)
         yield Static(id="predictors", markup=False)
         yield Footer()
 
@@ -174,15 +172,14 @@ class TrainerApp(App[None]):
         self.query_one("#status", Static).update(self.status_text())
 
     def box_text(self) -> str:
-        """The box: where the subject is among its places, every device and its state, the trainer's reinforcer."""
+        """The box: its places with the subject's in brackets, every device and its state, the trainer's reinforcer."""
         engine = self.live.engine
         box = engine.box
-        places = " ".join(f"[{place}]" if place == box.location else place for place in engine.protocol.box.locations)
-        lines = [f"subject at {box.location}", f"places: {places}", "devices:"]
-        lines += [f"  {name} = {state}" for name, state in box.devices.items()] or ["  (none)"]
+        places = "  ".join(f"[{place}]" if place == box.location else place for place in engine.protocol.box.locations)
+        devices = " · ".join(f"{name} = {state}" for name, state in box.devices.items()) or "(none)"
         reinforcer = self.live.hands.reinforcer
-        lines.append(f"r gives {reinforcer}" if reinforcer else "(no trainer reinforcer)")
-        return "\n".join(lines)
+        given = f"r gives {reinforcer}" if reinforcer else "no trainer reinforcer for r"
+        return f"places: {places}   (the subject is at [{box.location}])\ndevices: {devices}   ({given})"
 
     def predictors_text(self) -> str:
         """The subject's predictors now, grouped by consequent (Figure 4), or why there are none."""
@@ -195,7 +192,7 @@ class TrainerApp(App[None]):
         return grouped_predictors(alive, self.feed.consequents, width=width)
 
     def status_text(self) -> str:
-        """Three lines: the run and its pace; the stage and trial with their figures; the last message."""
+        """Two lines: the run, its pace and the last message; the stage and trial with their figures."""
         engine = self.live.engine
         protocol = engine.protocol
         pace = PACES[self.pace]
@@ -221,7 +218,7 @@ class TrainerApp(App[None]):
                     f"; trial {engine.trainer.upcoming_trial}: {outcomes.count('correct')} correct, "
                     f"{outcomes.count('incorrect')} incorrect"
                 )
-        return "\n".join([first, second, self.message])
+        return "\n".join([first + (f" · {self.message}" if self.message else ""), second])
 
     # -- stepping -------------------------------------------------------------------------------
 

@@ -159,7 +159,8 @@ class Replay:
         if steps != sorted(steps):
             raise ValueError("a replay's records must be in the order of their steps")
         self.records = list(records)
-        self.applied = 0
+        self.applied = 0  # the records taken so far, in order
+        self._missed: list[TrainerRecord] = []  # taken but never applied: their step had passed (a late start)
         self._hands: ManualTrainer | None = None
 
     def __call__(self, engine: Engine) -> None:
@@ -175,11 +176,13 @@ class Replay:
             self.applied += 1
             if record.t == engine.t - 1:
                 hands.apply(record)
+            else:
+                self._missed.append(record)
 
     @property
     def left(self) -> list[TrainerRecord]:
-        """The actions not applied: the run ended before their step."""
-        return self.records[self.applied :]
+        """The actions not applied: the run ended before their step (or had passed it when the replay began)."""
+        return [*self._missed, *self.records[self.applied :]]
 
 
 _WORD = re.compile(r"\S+")

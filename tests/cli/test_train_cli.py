@@ -88,7 +88,7 @@ def test_the_pace_keys_go_slower_and_faster_within_bounds(tmp_path: Path) -> Non
     async def play(trainer: TrainerApp, pilot: object) -> None:
         for key in ["minus"] * 12 + ["plus"] * 3 + ["x"]:
             await press(pilot, key)
-            paces.append(trainer.status_text().splitlines()[0].split(" at ")[-1])
+            paces.append(trainer.status_text().splitlines()[0].split(" at ")[1].split(" · ")[0])
         await press(pilot, "q")
 
     session(tmp_path / "run.mcap", play)
@@ -136,17 +136,20 @@ def test_the_screen_shows_every_panel_and_the_keys_in_80_by_24(tmp_path: Path) -
 
     trainer = session(tmp_path / "run.mcap", play)
     engine = trainer.live.engine
-    assert shown["status"].splitlines()[:2] == [
-        "shaping · seed 0 · step 4 · PAUSED at 2 steps/s",
+    assert shown["status"].splitlines() == [
+        "shaping · seed 0 · step 4 · PAUSED at 2 steps/s · one step",
         "stage 1/2 by-hand (manual): 4/3000 steps, 1 reinforcers",
     ]
-    box = shown["box"].splitlines()
-    last = read_trace(tmp_path / "run.mcap").steps[3]  # the last step shown: the subject went where it chose
-    place = (last.action or "").removeprefix("GOTO(").removesuffix(")") if last.action.startswith("GOTO(") else None
-    assert box[0].startswith("subject at ") and f"[{box[0].removeprefix('subject at ')}]" in shown["box"]
-    if place is not None:
-        assert box[0] == f"subject at {place}"
-    assert "devices:" in box and "  button = idle" in box and box[-1] == "r gives SENSE(reward)"
+    last = read_trace(tmp_path / "run.mcap").steps[3]  # the last step shown: the subject is where it went
+    action = last.action or ""
+    at = next(percept for percept in last.percepts if percept.startswith("AT("))
+    place = action.removeprefix("GOTO(") if action.startswith("GOTO(") else at.removeprefix("AT(")
+    place = place.removesuffix(")")
+    places = "  ".join(f"[{p}]" if p == place else p for p in ("nest", "centre", "wall", "lever-side"))
+    assert shown["box"].splitlines() == [
+        f"places: {places}   (the subject is at [{place}])",
+        "devices: button = idle   (r gives SENSE(reward))",
+    ]
     stream = shown["stream"].splitlines()
     assert stream[0].startswith("0: NOT(reinforced) AT(nest) -") and "  [trainer: reinforce]" in stream
     assert any(line.startswith("2: ") for line in stream) and any(line.startswith("3: ") for line in stream)
