@@ -214,8 +214,9 @@ class TrainerApp(App[None]):
             )
             if stage.trial is not None:
                 outcomes = progress.outcomes
+                phase = engine.trainer.phase_name or "between trials"
                 second += (
-                    f"; trial {engine.trainer.upcoming_trial}: {outcomes.count('correct')} correct, "
+                    f"; trial {engine.trainer.upcoming_trial} ({phase}): {outcomes.count('correct')} correct, "
                     f"{outcomes.count('incorrect')} incorrect"
                 )
         return "\n".join([first + (f" · {self.message}" if self.message else ""), second])

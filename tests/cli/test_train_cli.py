@@ -245,10 +245,18 @@ def test_train_help_names_the_keys(runner: CliRunner) -> None:
 
 @pytest.mark.parametrize("name", ["toysort", "dmts"])
 def test_any_protocol_can_be_driven_by_hand(tmp_path: Path, name: str) -> None:
+    statuses: list[str] = []
+
     async def play(trainer: TrainerApp, pilot: object) -> None:
-        await press(pilot, *["s"] * 5, "n", "s", "s", "q")
+        await press(pilot, *["s"] * 5)
+        statuses.append(trainer.status_text().splitlines()[1])
+        await press(pilot, "n", "s", "s", "q")
 
     trainer = session(tmp_path / "run.mcap", play, protocol=PROTOCOLS / f"{name}.yaml")
     trace = read_trace(tmp_path / "run.mcap")
+    stage = trace.stages[0]
+    assert statuses[0].startswith(f"stage 1/{len(trainer.live.engine.protocol.stages)} {stage.stage}: 5 steps")
+    if trace.steps[5].phase is not None:  # a trial stage: its trial, phase and figures
+        assert f"; trial {trace.steps[5].trial} ({trace.steps[5].phase}): 0 correct, 0 incorrect" in statuses[0]
     assert trace.complete and trace.stages[0].reason == "criterion" and trace.stages[0].t == 5
     assert trainer.live.engine.done
