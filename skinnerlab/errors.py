@@ -32,6 +32,7 @@ __all__ = [
     "SkinnerlabError",
     "SubjectError",
     "TraceError",
+    "TrainerError",
     "UnavailableSubjectError",
     "did_you_mean",
 ]
@@ -146,6 +147,14 @@ class SubjectError(SkinnerlabError):
 
 class ScriptError(SkinnerlabError):
     """A scripted action that is not available when its turn comes."""
+
+
+class TrainerError(SkinnerlabError):
+    """A person's action that cannot be done, or a trainer script's line that is wrong.
+
+    No trainer reinforcer to deliver, no such device or state, the run over; a script's faults come as
+    ``FILE:LINE:COL: ...``.
+    """
 
 
 # --- traces -------------------------------------------------------------------------------------
