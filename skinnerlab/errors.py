@@ -31,6 +31,8 @@ __all__ = [
     "SeedError",
     "SkinnerlabError",
     "SubjectError",
+    "SweepError",
+    "SweepInterruptedError",
     "TraceError",
     "UnavailableSubjectError",
     "did_you_mean",
@@ -189,6 +191,29 @@ class BatchInterruptedError(BatchError):
 
 class SeedError(SkinnerlabError):
     """A seed's run failed; carries only a message, so it crosses process boundaries intact."""
+
+
+# --- sweeps -------------------------------------------------------------------------------------
+
+
+class SweepError(SkinnerlabError):
+    """A sweep that cannot start: a bad grid or sweep file, a bad backend, an output directory that is a file."""
+
+
+class SweepInterruptedError(SweepError):
+    """Ctrl-C during a sweep; every finished run is kept and in the results, so running it again resumes it.
+
+    ``result`` is the :class:`skinnerlab.sweep.SweepResult` so far (typed loosely, as for batches).
+    """
+
+    exit_code = 130
+
+    def __init__(self, message: str, result: Any) -> None:
+        super().__init__(message)
+        self.result = result
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (str(self), self.result))
 
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str:
