@@ -1,5 +1,5 @@
 """Plots of runs as PNG or SVG: learning curves, cumulative records, IRT distributions, live predictors,
-the paper's Figure 2.
+the paper's Figure 2, and a sweep's medians per grid point.
 
 Pure functions of traces (or of nothing but numbers, for Figure 2) and a target file, whose
 suffix picks the format. They draw on a bare :class:`matplotlib.figure.Figure` with the Agg
@@ -57,6 +57,7 @@ __all__ = [
     "merit_demerit",
     "merit_demerit_curves",
     "plot_format",
+    "sweep_plot",
 ]
 
 FORMATS = {".png": "png", ".svg": "svg"}
@@ -568,3 +569,98 @@ def merit_demerit(path: Path | str, *, rate: float = 0.5, max_samples: int = 100
     axes.set_title(f"Figure 2: merit and demerit converge on the true rate (r = round({rate:g}·n))")
     axes.legend(loc="upper right", fontsize=8, framealpha=0.95)
     return _save(figure, path, force=force)
+
+
+def sweep_plot(
+    rows: Sequence[dict[str, object]],
+    keys: Sequence[str],
+    path: Path | str,
+    *,
+    x: Sequence[str],
+    y: str = "accuracy",
+    stage: str | None = None,
+    protocol: str = "",
+    force: bool = False,
+) -> Figure:
+    """A sweep's figure: ``y``'s median per grid point over seeds against ``x`` with its quartile band
+    (one line per combination of the other swept keys), or a heatmap of the medians for two ``x`` keys.
+
+    ``rows`` and ``keys`` are a results table (``skinnerlab.sweep_results.read_results``); ``y`` is one of
+    its METRICS (``accuracy``: the last-20 accuracy of the stage the run ended in) or a stage figure.
+    """
+    from skinnerlab.sweep_results import by_point, run_figures
+
+    path = check_plot_target(path, force=force)
+    if not 1 <= len(x) <= 2:
+        raise SkinnerlabError(f"give one --x key (a curve) or two (a heatmap), not {len(x)}")
+    for key in x:
+        if key not in keys:
+            raise SkinnerlabError(
+                f"the sweep did not vary '{key}'" + did_you_mean(key, keys) + f" (it varied {list(keys)})"
+            )
+    runs = run_figures(rows, keys, stage)
+    if not runs:
+        raise SkinnerlabError("the sweep's results have no runs to plot")
+    figure, axes = _figure()
+    label = y if stage is None else f"{y} ({stage})"
+    what = f"{protocol}: " if protocol else ""
+    if len(x) == 2:
+        spread = by_point(runs, x, y)
+        columns = _ordered({point[0] for point, _, _ in spread})
+        lines = _ordered({point[1] for point, _, _ in spread})
+        grid = [[float("nan")] * len(columns) for _ in lines]
+        for point, _, quartiles in spread:
+            if quartiles is not None:
+                grid[lines.index(point[1])][columns.index(point[0])] = quartiles[1]
+        image = axes.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+        axes.grid(False)
+        axes.set_xticks(range(len(columns)), [str(v) for v in columns])
+        axes.set_yticks(range(len(lines)), [str(v) for v in lines])
+        for row_index, row in enumerate(grid):
+            for column_index, value in enumerate(row):
+                if value == value:  # not NaN
+                    axes.text(column_index, row_index, f"{value:.3g}", ha="center", va="center", fontsize=7, color="w")
+        figure.colorbar(image, ax=axes, label=f"median {label}")
+        axes.set_xlabel(x[0])
+        axes.set_ylabel(x[1])
+        figure.suptitle(f"{what}median {label} per grid point")
+    else:
+        others = [key for key in keys if key != x[0]]
+        groups: dict[tuple[object, ...], list[dict[str, object]]] = {}
+        for run in runs:
+            groups.setdefault(tuple(run[key] for key in others), []).append(run)
+        if len(groups) > 12:
+            raise SkinnerlabError(
+                f"{len(groups)} combinations of the other swept keys ({', '.join(others)}): too many lines; "
+                "plot a heatmap with two --x keys, or plot one --stage at a time"
+            )
+        numeric = all(isinstance(run[x[0]], int | float) and not isinstance(run[x[0]], bool) for run in runs)
+        values = _ordered({run[x[0]] for run in runs})
+        colours = ["#143d73", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#16a085", "#7f8c8d", "#2c3e50"]
+        for index, (other, members) in enumerate(groups.items()):
+            spread = by_point(members, [x[0]], y)
+            spread.sort(key=lambda item: values.index(item[0][0]))
+            drawn = [(point[0], q) for point, _, q in spread if q is not None]
+            xs = [float(v) if numeric else values.index(v) for v, _ in drawn]
+            colour = colours[index % len(colours)]
+            name = ", ".join(f"{key} = {value}" for key, value in zip(others, other, strict=True)) or "median"
+            axes.fill_between(xs, [q[0] for _, q in drawn], [q[2] for _, q in drawn], color=colour, alpha=0.18)
+            axes.plot(xs, [q[1] for _, q in drawn], color=colour, marker="o", linewidth=2, label=name)
+        if not numeric:
+            axes.set_xticks(range(len(values)), [str(v) for v in values])
+        axes.set_xlabel(x[0])
+        axes.set_ylabel(f"{label} (median, quartiles shaded)")
+        if y in ("accuracy", "accuracy_last_20"):
+            axes.set_ylim(-0.02, 1.02)
+        seeds = len({run["seed"] for run in runs})
+        figure.suptitle(f"{what}{label} against {x[0]} ({seeds} seeds per point)")
+        axes.legend(loc="best", fontsize=8, framealpha=0.9)
+    return _save(figure, path, force=force)
+
+
+def _ordered(values: Iterable[object]) -> list[object]:
+    """Grid values in order: numbers by size, anything else by its text."""
+    found = list(values)
+    if all(isinstance(v, int | float) and not isinstance(v, bool) for v in found):
+        return sorted(found)  # type: ignore[type-var]
+    return sorted(found, key=str)

@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
 from skinnerlab.batch import (
-    SeedFigures,
     _discard,
     _extra_overrides,
     _ignore_interrupts,
@@ -42,6 +41,7 @@ from skinnerlab.errors import SeedError, SkinnerlabError, SweepError, SweepInter
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output, write_replacing
 from skinnerlab.protocol import load_protocol, parse_protocol
 from skinnerlab.sweep_grid import SweepPlan, SweepSpec, check_dimensions, plan_sweep, point_overrides, run_id
+from skinnerlab.sweep_results import RESULTS_CSV, RESULTS_PARQUET, is_results_table, stage_rows, write_results
 from skinnerlab.trace.ownership import is_skinnerlab_trace
 
 if TYPE_CHECKING:
@@ -49,55 +49,20 @@ if TYPE_CHECKING:
     from skinnerlab.trace import Trace
 
 __all__ = [
-    "FIGURES",
-    "RESULTS_CSV",
-    "RESULTS_PARQUET",
     "RunOutcome",
     "RunTask",
     "SweepError",
     "SweepInterruptedError",
     "SweepResult",
+    "dask_client",
     "perform_run",
-    "read_results",
     "run_sweep",
-    "stage_rows",
 ]
 
-RESULTS_PARQUET = "results.parquet"
-RESULTS_CSV = "results.csv"
 TRACES = "runs"
 """The sub-directory of DIR that holds one trace per run, named by its id."""
 
 RunStatus = Literal["done", "skipped", "failed"]
-
-FIGURES = (
-    "stage_index",
-    "stage",
-    "stage_reason",
-    "run_reason",
-    "run_steps",
-    "trials",
-    "steps",
-    "reinforcers",
-    "correct",
-    "incorrect",
-    "omissions",
-    "accuracy",
-    "accuracy_last_20",
-    "predictors_created",
-    "predictors_deleted",
-    "response_rate",
-    "post_reinforcement_pause",
-    "irt_median",
-    "run_rate",
-    "breakpoint",
-)
-"""A stage's columns after ``run_id``, ``seed``, ``subject`` and the swept keys: the StageRecord's and
-StageFigures' counts, the trace summary's last-20 accuracy, and the stage's schedule measures (None
-where a stage has none)."""
-
-_METADATA_KEY = b"skinnerlab.sweep"
-"""The parquet schema metadata that marks a results table as one a sweep wrote (and names its keys)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -165,41 +130,6 @@ class SweepResult:
             for row in outcome.rows:
                 found.append({"run_id": rid, "seed": seed, **dict(zip(self.keys, point, strict=True)), **row})
         return found
-
-
-def stage_rows(figures: SeedFigures, summary: dict[str, Any]) -> tuple[dict[str, Any], ...]:
-    """A run's rows, one per stage that ended: its StageFigures and the trace summary's figures for it."""
-    rows = []
-    for index, (stage, entry) in enumerate(zip(figures.stages, summary["stages"], strict=False)):
-        record = stage.record
-        measures = entry.get("measures") or {}
-        irt = measures.get("irt") or {}
-        rows.append(
-            {
-                "subject": summary.get("subject"),
-                "stage_index": index,
-                "stage": record.stage,
-                "stage_reason": record.reason,
-                "run_reason": figures.reason,
-                "run_steps": figures.steps,
-                "trials": record.trials,
-                "steps": record.steps,
-                "reinforcers": record.reinforcers,
-                "correct": record.correct,
-                "incorrect": record.incorrect,
-                "omissions": record.omissions,
-                "accuracy": stage.accuracy,
-                "accuracy_last_20": entry.get("accuracy_last_20"),
-                "predictors_created": stage.predictors_created,
-                "predictors_deleted": stage.predictors_deleted,
-                "response_rate": measures.get("response_rate"),
-                "post_reinforcement_pause": measures.get("post_reinforcement_pause"),
-                "irt_median": irt.get("median"),
-                "run_rate": measures.get("run_rate"),
-                "breakpoint": measures.get("breakpoint"),
-            }
-        )
-    return tuple(rows)
 
 
 def _trace_rows(trace: Trace) -> tuple[dict[str, Any], ...]:
@@ -315,7 +245,7 @@ def run_sweep(
     directory = Path(out)
     _directory(directory)
     for name in (RESULTS_PARQUET, RESULTS_CSV):  # refuse before any run, not after all of them
-        check_output(directory / name, force=True, what="a results table", ours=_is_results, error=SweepError)
+        check_output(directory / name, force=True, what="a results table", ours=is_results_table, error=SweepError)
     tasks = _tasks(plan, base.text, base.filename, spec.subject, fixed, directory, ship_traces)
     result = SweepResult(loaded.protocol.name, directory, plan.keys, [(t.run_id, p, t.seed) for t, p in tasks])
     if planned is not None:
@@ -348,12 +278,12 @@ def run_sweep(
         for task, _ in tasks:
             if task.run_id not in result.outcomes:
                 _discard(Path(task.out + PARTIAL_SUFFIX))
-        write_results(result)
+        write_results(result.directory, result.protocol, result.keys, result.rows)
         finished = len(result.done) + len(result.skipped)
         raise SweepInterruptedError(
             f"interrupted after {finished} of {len(result.runs)} runs; run the same command again to resume", result
         ) from None
-    write_results(result)
+    write_results(result.directory, result.protocol, result.keys, result.rows)
     return result
 
 
@@ -496,87 +426,3 @@ def _run_on_dask(
         except KeyboardInterrupt:
             client.cancel(list(futures))
             raise
-
-
-def _is_results(path: Path) -> bool:
-    """Whether ``path`` is a results table a sweep wrote (parquet: its schema metadata; CSV: its header)."""
-    if path.suffix == ".csv":
-        with contextlib.suppress(OSError), path.open("rb") as stream:
-            return stream.read(len(_CSV_HEAD)) == _CSV_HEAD
-        return False
-    try:
-        import pyarrow.parquet as pq
-
-        metadata = pq.read_schema(path).metadata or {}
-    except Exception:
-        return False
-    return _METADATA_KEY in metadata
-
-
-_CSV_HEAD = b"run_id,seed,"
-
-
-def _columns(keys: Sequence[str]) -> list[str]:
-    return ["run_id", "seed", "subject", *keys, *FIGURES]
-
-
-def write_results(result: SweepResult) -> None:
-    """DIR/results.parquet and DIR/results.csv from the settled runs (each written whole, then renamed)."""
-    import csv
-
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        raise SweepError("a sweep's results table needs pyarrow: pip install 'skinnerlab[sweep]'") from None
-    columns = _columns(result.keys)
-    rows = result.rows
-    table = pa.table(
-        {name: pa.array([row.get(name) for row in rows], type=_arrow_type(name, rows)) for name in columns}
-    )
-    meta = {"protocol": result.protocol, "keys": list(result.keys)}
-    table = table.replace_schema_metadata({_METADATA_KEY: json.dumps(meta).encode("utf-8")})
-    directory = result.directory
-    write_replacing(directory / RESULTS_PARQUET, lambda p: pq.write_table(table, p), ours=_is_results, error=SweepError)
-
-    def write_csv(partial: Path) -> None:
-        with partial.open("w", newline="", encoding="utf-8") as stream:
-            writer = csv.DictWriter(stream, fieldnames=columns, extrasaction="ignore")
-            writer.writeheader()
-            writer.writerows(rows)
-
-    write_replacing(directory / RESULTS_CSV, write_csv, ours=_is_results, error=SweepError)
-
-
-def _arrow_type(name: str, rows: Sequence[dict[str, Any]]) -> Any:
-    """A column's type: int or float for numbers (float if any value is), else strings (None stays null)."""
-    import pyarrow as pa
-
-    values = [row.get(name) for row in rows if row.get(name) is not None]
-    if values and all(isinstance(v, bool) for v in values):
-        return pa.bool_()
-    if values and all(isinstance(v, int) and not isinstance(v, bool) for v in values):
-        return pa.int64()
-    if values and all(isinstance(v, int | float) and not isinstance(v, bool) for v in values):
-        return pa.float64()
-    if not values:
-        return pa.float64() if name in FIGURES and name not in ("stage", "stage_reason", "run_reason") else pa.string()
-    for row in rows:  # a column of mixed values (a swept key of texts and numbers): all as JSON texts
-        if row.get(name) is not None and not isinstance(row[name], str):
-            row[name] = json.dumps(row[name])
-    return pa.string()
-
-
-def read_results(directory: str | Path) -> tuple[list[dict[str, Any]], tuple[str, ...], str]:
-    """A sweep's results table: its rows, its swept keys and its protocol's name."""
-    directory = Path(directory)
-    path = directory / RESULTS_PARQUET
-    if not path.is_file():
-        raise SweepError(f"{directory} has no {RESULTS_PARQUET}: is it a sweep's --out directory?")
-    if not _is_results(path):
-        raise SweepError(f"{path} is not a results table written by skinnerlab sweep")
-    import pyarrow.parquet as pq
-
-    table = pq.read_table(path)
-    meta = json.loads((table.schema.metadata or {})[_METADATA_KEY])
-    return table.to_pylist(), tuple(meta["keys"]), str(meta["protocol"])

@@ -7,6 +7,7 @@ from skinnerlab.cli import predictor as _predictor  # noqa: F401  (registers its
 from skinnerlab.cli import protocol as _protocol  # noqa: F401
 from skinnerlab.cli import run as _run  # noqa: F401
 from skinnerlab.cli import schedule as _schedule  # noqa: F401
+from skinnerlab.cli import sweep as _sweep  # noqa: F401
 from skinnerlab.cli import trace as _trace  # noqa: F401
 from skinnerlab.cli.app import app
 

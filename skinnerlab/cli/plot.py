@@ -180,3 +180,33 @@ def merit_command(
 
     merit_demerit(out, rate=rate, max_samples=samples, force=force)
     _wrote(out)
+
+
+@plot_app.command("sweep")
+@reports_errors
+def sweep_command(
+    directory: Annotated[Path, typer.Argument(metavar="DIR", help="A sweep's --out directory.", show_default=False)],
+    out: Out,
+    x: Annotated[
+        list[str],
+        typer.Option("--x", metavar="KEY", help="A swept key for the x axis; give two for a heatmap."),
+    ],
+    y: Annotated[
+        str,
+        typer.Option(
+            "--y", metavar="FIGURE", help="accuracy, trials, steps, reinforcers, predictors, or a stage figure."
+        ),
+    ] = "accuracy",
+    stage: Annotated[
+        str | None, typer.Option("--stage", metavar="NAME", help="That stage's figures (default: the whole run).")
+    ] = None,
+    force: Force = False,
+) -> None:
+    """A sweep's figure: median per grid point over seeds with quartile bands, or a heatmap for two keys."""
+    from skinnerlab.plots import check_plot_target, sweep_plot
+    from skinnerlab.sweep_results import read_results
+
+    check_plot_target(out, force=force)
+    rows, keys, protocol = read_results(directory)
+    sweep_plot(rows, keys, out, x=x, y=y, stage=stage, protocol=protocol, force=force)
+    _wrote(out)
