@@ -199,6 +199,8 @@ def _existing(path: Path, task: RunTask) -> RunOutcome | None:
 
 
 def _directory(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise SweepError(f"{out} is a file, not a directory for the sweep; choose another --out")
     try:
         (out / TRACES).mkdir(parents=True, exist_ok=True)
     except FileExistsError:

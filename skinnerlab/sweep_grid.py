@@ -223,12 +223,13 @@ def check_dimensions(spec: SweepSpec, base: LoadedProtocol, located: dict[str, P
     """
     from skinnerlab.batch import _extra_overrides
 
-    fixed = _extra_overrides(spec.subject, spec.overrides)
     problems: list[Problem] = []
     for dimension in spec.grid:
         for value in dimension.values:
             override = canonical_override(dimension.key, value)
             try:
+                # the fixed overrides made anew each time: applying --subject's stores its dict in the data
+                fixed = _extra_overrides(spec.subject, spec.overrides)
                 parse_protocol(base.text, base.filename, (*fixed, parse_override(override)))
             except ProtocolError as error:
                 for problem in error.problems:
