@@ -1,0 +1,91 @@
+"""Benchmark: what a sweep on Dask costs beyond its runs, and how it scales from 1 worker to 2 (not a test:
+machines are noisy).
+
+    python benchmarks/sweep_rate.py                  # 40 magazine runs (seeds 1..40), 1 and 2 workers
+    python benchmarks/sweep_rate.py --runs 80
+
+Three measurements, each into a fresh temporary directory (nothing is skipped):
+
+- the runs alone: ``run_protocol`` of each seed in this process, one after another (the work itself);
+- overhead per run: the same runs as a sweep on an already started ``LocalCluster`` of 1 worker process
+  (``run_sweep(..., scheduler=ADDRESS)``), minus the runs alone, divided by the runs. It is what the sweep
+  adds to each run: sending the task, the summary read from its trace, the result sent back, the table
+  written. The goal is at most 50 ms;
+- speed-up: the sweep on ``--cluster local:1`` and on ``--cluster local:2`` as a user runs it (the
+  cluster's start included), and on already started clusters of 1 and 2 workers (start excluded). The
+  goal is at least 1.7x on a machine with two free cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from skinnerlab.run import run_protocol
+from skinnerlab.sweep import dask_client, run_sweep
+from skinnerlab.sweep_grid import SweepSpec, parse_grid
+
+ROOT = Path(__file__).resolve().parents[1]
+MAGAZINE = ROOT / "protocols" / "magazine.yaml"
+KEY = "subject.exploration=0.1"
+"""One grid point: the runs differ only by seed (a sweep of seeds, so the work is the same as the runs alone)."""
+
+
+def timed(work: Callable[[Path], object]) -> float:
+    """Seconds of ``work(directory)`` on a fresh temporary directory."""
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        work(Path(folder))
+        return time.perf_counter() - start
+
+
+def sweep(spec: SweepSpec, **backend: object) -> Callable[[Path], object]:
+    def work(directory: Path) -> None:
+        result = run_sweep(MAGAZINE, spec, directory / "sweep", **backend)  # type: ignore[arg-type]
+        if result.failed:
+            raise SystemExit(f"runs failed: {[result.outcomes[r].error for r in result.failed]}")
+
+    return work
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--runs", type=int, default=40, help="magazine runs, seeds 1..N (default 40)")
+    args = parser.parse_args()
+    seeds = tuple(range(1, args.runs + 1))
+    spec = SweepSpec((parse_grid(KEY),), seeds)
+    print(f"{MAGAZINE.name} · {args.runs} runs · {os.cpu_count()} cores")
+
+    def alone(directory: Path) -> None:
+        for seed in seeds:
+            run_protocol(MAGAZINE, seed=seed, overrides=[KEY], out=directory / f"{seed}.mcap")
+
+    runs = timed(alone)
+    print(f"the runs alone, in this process:  {runs:6.2f} s  ({runs / args.runs * 1000:.0f} ms per run)")
+    started: dict[int, float] = {}
+    for workers in (1, 2):
+        with dask_client(workers=workers) as client:
+            address = client.scheduler.address
+            started[workers] = timed(sweep(spec, scheduler=address))
+    overhead = (started[1] - runs) / args.runs
+    print(
+        f"sweep on a started 1-worker LocalCluster: {started[1]:6.2f} s;"
+        f" overhead {overhead * 1000:.0f} ms per run beyond the run (goal <= 50 ms)"
+    )
+    print(
+        f"sweep on a started 2-worker LocalCluster: {started[2]:6.2f} s;"
+        f" speed-up {started[1] / started[2]:.2f}x (start excluded; goal >= 1.7x)"
+    )
+    cold = {workers: timed(sweep(spec, cluster=f"local:{workers}")) for workers in (1, 2)}
+    print(
+        f"--cluster local:1: {cold[1]:6.2f} s   --cluster local:2: {cold[2]:6.2f} s;"
+        f" speed-up {cold[1] / cold[2]:.2f}x (each cluster's start included)"
+    )
+
+
+if __name__ == "__main__":
+    main()
