@@ -619,7 +619,7 @@ def sweep_plot(
         for row_index, row in enumerate(grid):
             for column_index, value in enumerate(row):
                 if value == value:  # not NaN
-                    axes.text(column_index, row_index, f"{value:.3g}", ha="center", va="center", fontsize=7, color="w")
+                    axes.text(column_index, row_index, _cell(value), ha="center", va="center", fontsize=7, color="w")
         figure.colorbar(image, ax=axes, label=f"median {label}")
         axes.set_xlabel(x[0])
         axes.set_ylabel(x[1])
@@ -656,6 +656,11 @@ def sweep_plot(
         figure.suptitle(f"{what}{label} against {x[0]} ({seeds} seeds per point)")
         axes.legend(loc="best", fontsize=8, framealpha=0.9)
     return _save(figure, path, force=force)
+
+
+def _cell(value: float) -> str:
+    """A heatmap cell's median: whole numbers for counts, two decimals for fractions."""
+    return f"{value:.0f}" if abs(value) >= 100 else f"{value:.2f}"
 
 
 def _ordered(values: Iterable[object]) -> list[object]:
