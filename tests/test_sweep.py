@@ -15,7 +15,9 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from typer.testing import CliRunner
 
+from skinnerlab.cli import app
 from skinnerlab.errors import ProtocolError, SweepError, SweepInterruptedError
 from skinnerlab.sweep import RunOutcome, run_sweep
 from skinnerlab.sweep_grid import SweepSpec, parse_grid
@@ -202,13 +204,33 @@ class _gone:  # noqa: N801 - a context manager read as a clause
         return kind is not None and issubclass(kind, ProcessLookupError)
 
 
-def test_a_cluster_started_by_command_line_runs_the_sweep(
+def test_a_cluster_started_by_command_line_runs_the_sweep_through_scheduler(
     command_line_cluster: str, reference: Path, tmp_path: Path
 ) -> None:
-    result = run_sweep(MAGAZINE, SPEC, tmp_path, scheduler=command_line_cluster)
-    assert len(result.done) == 8 and not result.failed
+    grid = ["--grid", "subject.exploration=0.05,0.2", "--grid", "stages.magazine.trials=3,5", "--set", "max_steps=400"]
+    arguments = ["sweep", str(MAGAZINE), *grid, "--seeds", "1,2", "--scheduler", command_line_cluster]
+    result = CliRunner().invoke(app, [*arguments, "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.stderr
+    assert "(8 run, 0 skipped, 0 failed of 8 runs)" in result.stdout
     assert _files(tmp_path) == _files(reference)
     assert (tmp_path / RESULTS_PARQUET).read_bytes() == (reference / RESULTS_PARQUET).read_bytes()
+
+
+def test_ctrl_c_on_a_local_cluster_keeps_the_finished_runs(reference: Path, tmp_path: Path) -> None:
+    settled: list[RunOutcome] = []
+
+    def interrupt_after_two(outcome: RunOutcome) -> None:
+        settled.append(outcome)
+        if len(settled) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(SweepInterruptedError, match="interrupted after 2 of 8 runs"):
+        run_sweep(MAGAZINE, SPEC, tmp_path, cluster="local:2", progress=interrupt_after_two)
+    rows, _, _ = read_results(tmp_path)
+    assert {row["run_id"] for row in rows} == {o.run_id for o in settled}
+    kept = _files(tmp_path)
+    assert {f"{o.run_id}.mcap" for o in settled} <= set(kept)
+    assert all(kept[name] == _files(reference)[name] for name in kept)  # only whole traces, the right ones
 
 
 def test_a_worker_killed_mid_sweep_has_its_run_retried_elsewhere(tmp_path: Path) -> None:

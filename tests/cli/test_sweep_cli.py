@@ -94,6 +94,17 @@ def test_bad_input_is_an_error_not_a_traceback(
     assert message in result.stderr and "Traceback" not in result.stderr
 
 
+def test_a_sweep_file_runs_its_grid_with_options_added(runner: CliRunner, tmp_path: Path) -> None:
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("grid:\n  exploration: [0.1, 0.2]\nseeds: 1..2\nset: [max_steps=150]\nsubject: skinnerbot\n")
+    arguments = ["sweep", MAGAZINE, "--file", str(sweep), "--grid", "stages.magazine.trials=2,3", "-j", "1"]
+    result = runner.invoke(app, [*arguments, "-o", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.stderr
+    rows, keys, _ = read_results(tmp_path / "o")
+    assert keys == ("subject.exploration", "stages.magazine.trials") and len(rows) == 8
+    assert {row["subject"] for row in rows} == {"skinnerbot"} and max(row["run_steps"] for row in rows) <= 150
+
+
 def test_a_bad_sweep_file_is_located(runner: CliRunner, tmp_path: Path) -> None:
     sweep = tmp_path / "sweep.yaml"
     sweep.write_text("grid:\n  exploration: [0.1]\nseeds: 1\nrandon: 2\n")
