@@ -8,7 +8,8 @@ Three measurements, each into a fresh temporary directory (nothing is skipped):
 
 - the runs alone: ``run_protocol`` of each seed in this process, one after another (the work itself);
 - overhead per run: the same runs as a sweep on an already started ``LocalCluster`` of 1 worker process
-  (``run_sweep(..., scheduler=ADDRESS)``), minus the runs alone, divided by the runs. It is what the sweep
+  whose worker has imported skinnerlab (``run_sweep(..., scheduler=ADDRESS)``), minus the runs alone,
+  divided by the runs. It is what the sweep
   adds to each run: sending the task, the summary read from its trace, the result sent back, the table
   written. The goal is at most 50 ms;
 - speed-up: the sweep on ``--cluster local:1`` and on ``--cluster local:2`` as a user runs it (the
@@ -19,6 +20,7 @@ Three measurements, each into a fresh temporary directory (nothing is skipped):
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import tempfile
 import time
@@ -69,8 +71,8 @@ def main() -> None:
     started: dict[int, float] = {}
     for workers in (1, 2):
         with dask_client(workers=workers) as client:
-            address = client.scheduler.address
-            started[workers] = timed(sweep(spec, scheduler=address))
+            client.run(importlib.import_module, "skinnerlab.sweep")  # each worker's one-off imports, not per run
+            started[workers] = timed(sweep(spec, scheduler=client.scheduler.address))
     overhead = (started[1] - runs) / args.runs
     print(
         f"sweep on a started 1-worker LocalCluster: {started[1]:6.2f} s;"

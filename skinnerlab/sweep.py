@@ -39,7 +39,7 @@ from skinnerlab.batch import (
     _terminate_workers,
     seed_figures,
 )
-from skinnerlab.errors import SeedError, SkinnerlabError, SweepError, SweepInterruptedError, TraceError
+from skinnerlab.errors import SkinnerlabError, SweepError, SweepInterruptedError, TraceError
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output, write_replacing
 from skinnerlab.protocol import load_protocol, parse_protocol
 from skinnerlab.sweep_grid import SweepPlan, SweepSpec, check_dimensions, plan_sweep, point_overrides, run_id
@@ -154,9 +154,7 @@ def perform_run(task: RunTask) -> RunOutcome:
         figures = _run_seed_reporting(task.text, task.filename, task.seed, task.subject, task.overrides, out, None)
         rows = stage_rows(figures, summary(open_trace(out)))
         shipped = Path(out).read_bytes() if scratch is not None else None
-    except SeedError as error:
-        return RunOutcome(task.run_id, "failed", error=str(error))
-    except SkinnerlabError as error:
+    except SkinnerlabError as error:  # a SeedError from the run, or a trace that cannot be summarised
         return RunOutcome(task.run_id, "failed", error=str(error))
     finally:
         if scratch is not None:
