@@ -9,7 +9,8 @@ Three measurements, each into a fresh temporary directory (nothing is skipped):
 - the runs alone: ``run_protocol`` of each seed in this process, one after another (the work itself);
 - overhead per run: the same runs as a sweep on an already started ``LocalCluster`` of 1 worker process
   whose worker has imported skinnerlab (``run_sweep(..., scheduler=ADDRESS)``), minus the runs alone,
-  divided by the runs. It is what the sweep
+  divided by the runs; and the same against the time each run took in its worker (``RunOutcome.seconds``),
+  which a busy machine slows alike. It is what the sweep
   adds to each run: sending the task, the summary read from its trace, the result sent back, the table
   written. The goal is at most 50 ms;
 - speed-up: the sweep on ``--cluster local:1`` and on ``--cluster local:2`` as a user runs it (the
@@ -45,11 +46,15 @@ def timed(work: Callable[[Path], object]) -> float:
         return time.perf_counter() - start
 
 
-def sweep(spec: SweepSpec, **backend: object) -> Callable[[Path], object]:
+def sweep(spec: SweepSpec, in_workers: list[float] | None = None, **backend: object) -> Callable[[Path], object]:
+    """A sweep to time; ``in_workers`` gets the seconds each run took in its worker."""
+
     def work(directory: Path) -> None:
         result = run_sweep(MAGAZINE, spec, directory / "sweep", **backend)  # type: ignore[arg-type]
         if result.failed:
             raise SystemExit(f"runs failed: {[result.outcomes[r].error for r in result.failed]}")
+        if in_workers is not None:
+            in_workers.extend(outcome.seconds for outcome in result.outcomes.values())
 
     return work
 
@@ -69,14 +74,21 @@ def main() -> None:
     runs = timed(alone)
     print(f"the runs alone, in this process:  {runs:6.2f} s  ({runs / args.runs * 1000:.0f} ms per run)")
     started: dict[int, float] = {}
+    in_worker: list[float] = []
     for workers in (1, 2):
         with dask_client(workers=workers) as client:
             client.run(importlib.import_module, "skinnerlab.sweep")  # each worker's one-off imports, not per run
-            started[workers] = timed(sweep(spec, scheduler=client.scheduler.address))
+            timing = in_worker if workers == 1 else None
+            started[workers] = timed(sweep(spec, timing, scheduler=client.scheduler.address))
     overhead = (started[1] - runs) / args.runs
+    measured_inside = (started[1] - sum(in_worker)) / args.runs
     print(
         f"sweep on a started 1-worker LocalCluster: {started[1]:6.2f} s;"
-        f" overhead {overhead * 1000:.0f} ms per run beyond the run (goal <= 50 ms)"
+        f" overhead {overhead * 1000:.0f} ms per run beyond the runs alone (goal <= 50 ms)"
+    )
+    print(
+        f"  against each run's own time in its worker ({sum(in_worker):.2f} s in all):"
+        f" {measured_inside * 1000:.0f} ms per run"
     )
     print(
         f"sweep on a started 2-worker LocalCluster: {started[2]:6.2f} s;"

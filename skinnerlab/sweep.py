@@ -24,6 +24,7 @@ import shutil
 import signal
 import tempfile
 import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -90,6 +91,8 @@ class RunOutcome:
     rows: tuple[dict[str, Any], ...] = ()
     error: str | None = None
     trace: bytes | None = None
+    seconds: float = 0.0
+    """How long the run itself took in its worker (not in the table: it differs from machine to machine)."""
 
 
 @dataclass(slots=True)
@@ -150,8 +153,10 @@ def perform_run(task: RunTask) -> RunOutcome:
 
     scratch = tempfile.mkdtemp(prefix="skinnerlab-sweep-") if task.ship else None
     out = os.path.join(scratch, Path(task.out).name) if scratch is not None else task.out
+    start = time.perf_counter()
     try:
         figures = _run_seed_reporting(task.text, task.filename, task.seed, task.subject, task.overrides, out, None)
+        seconds = time.perf_counter() - start
         rows = stage_rows(figures, summary(open_trace(out)))
         shipped = Path(out).read_bytes() if scratch is not None else None
     except SkinnerlabError as error:  # a SeedError from the run, or a trace that cannot be summarised
@@ -159,7 +164,7 @@ def perform_run(task: RunTask) -> RunOutcome:
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
-    return RunOutcome(task.run_id, "done", rows, trace=shipped)
+    return RunOutcome(task.run_id, "done", rows, trace=shipped, seconds=seconds)
 
 
 def _expected_overrides(subject: str | None, overrides: Sequence[str]) -> str:
@@ -330,7 +335,7 @@ def _store_shipped(outcome: RunOutcome, directory: Path) -> RunOutcome:
         write_replacing(path, lambda partial: partial.write_bytes(data), ours=is_skinnerlab_trace, error=TraceError)
     except TraceError as error:
         return RunOutcome(outcome.run_id, "failed", error=str(error))
-    return RunOutcome(outcome.run_id, outcome.status, outcome.rows)
+    return RunOutcome(outcome.run_id, outcome.status, outcome.rows, seconds=outcome.seconds)
 
 
 def _run_locally(todo: list[RunTask], workers: int, settle: Callable[[RunOutcome], None]) -> None:
