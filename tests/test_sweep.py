@@ -267,3 +267,17 @@ def test_traces_of_runs_shared_by_two_sweeps_are_shared(reference: Path, tmp_pat
     wider = SweepSpec((parse_grid("subject.exploration=0.05,0.2,0.3"), SPEC.grid[1]), (1, 2), overrides=SPEC.overrides)
     result = run_sweep(MAGAZINE, wider, directory, jobs=1)
     assert len(result.skipped) == 8 and len(result.done) == 4
+
+
+def test_a_key_of_texts_is_a_column_of_texts_and_plots_as_categories(tmp_path: Path) -> None:
+    from skinnerlab.plots import is_skinnerlab_plot, sweep_plot
+
+    spec = SweepSpec((parse_grid("subject.grow_on=every-reward,trigger"),), (1,), overrides=("max_steps=100",))
+    run_sweep(MAGAZINE, spec, tmp_path, jobs=1)
+    rows, keys, protocol = read_results(tmp_path)
+    assert [row["subject.grow_on"] for row in rows] == ["every-reward", "trigger"]
+    for row in rows:
+        parameters = read_trace(tmp_path / "runs" / f"{row['run_id']}.mcap").run_metadata["parameters"]
+        assert f'"grow_on":"{row["subject.grow_on"]}"' in parameters
+    sweep_plot(rows, keys, tmp_path / "grow.svg", x=list(keys), y="predictors", protocol=protocol)
+    assert is_skinnerlab_plot(tmp_path / "grow.svg")

@@ -208,3 +208,10 @@ def test_a_bad_key_or_value_in_a_sweep_file_is_named_at_its_key(
     problems = check_dimensions(spec, load_protocol(MAGAZINE), where)
     assert [(p.file, p.line, p.column) for p in problems] == [(str(path), 2, 3)]
     assert message in problems[0].message
+
+
+@given(st.lists(st.integers(1, 4), min_size=1, max_size=4))
+def test_the_plan_without_a_sample_is_every_combination_in_product_order(sizes: list[int]) -> None:
+    grid = tuple(Dimension(f"k{i}", tuple(range(size))) for i, size in enumerate(sizes))
+    plan = plan_sweep(SweepSpec(grid, (1,)), protocol_seed=0)
+    assert list(plan.points) == list(itertools.product(*(dimension.values for dimension in grid)))
