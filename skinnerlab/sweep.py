@@ -44,7 +44,14 @@ from skinnerlab.errors import SkinnerlabError, SweepError, SweepInterruptedError
 from skinnerlab.outputs import PARTIAL_SUFFIX, check_output, write_replacing
 from skinnerlab.protocol import load_protocol, parse_protocol
 from skinnerlab.sweep_grid import SweepPlan, SweepSpec, check_dimensions, plan_sweep, point_overrides, run_id
-from skinnerlab.sweep_results import RESULTS_CSV, RESULTS_PARQUET, is_results_table, stage_rows, write_results
+from skinnerlab.sweep_results import (
+    RESULTS_CSV,
+    RESULTS_PARQUET,
+    is_results_table,
+    require_pyarrow,
+    stage_rows,
+    write_results,
+)
 from skinnerlab.trace.ownership import is_skinnerlab_trace
 
 if TYPE_CHECKING:
@@ -240,6 +247,7 @@ def run_sweep(
     if jobs is not None and jobs < 1:
         raise SweepError(f"--jobs must be at least 1, not {jobs}")
     workers = _cluster_size(cluster) if cluster is not None else None
+    require_pyarrow()
     base = load_protocol(protocol)
     fixed = tuple(spec.overrides)
     loaded = parse_protocol(base.text, base.filename, _extra_overrides(spec.subject, fixed))

@@ -27,6 +27,7 @@ __all__ = [
     "is_results_table",
     "quartiles",
     "read_results",
+    "require_pyarrow",
     "run_figures",
     "stage_rows",
     "sweep_summary",
@@ -123,19 +124,25 @@ def _columns(keys: Sequence[str]) -> list[str]:
     return ["run_id", "seed", "subject", *keys, *FIGURES]
 
 
+def require_pyarrow() -> None:
+    """Raise a SweepError naming the extra when pyarrow is missing (before a sweep runs, not after)."""
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        raise SweepError("a sweep's results table needs pyarrow: pip install 'skinnerlab[sweep]'") from None
+
+
 def write_results(directory: Path, protocol: str, keys: Sequence[str], rows: list[dict[str, Any]]) -> None:
     """DIR/results.parquet and DIR/results.csv from a sweep's rows (each written whole, then renamed)."""
     import csv
 
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        raise SweepError("a sweep's results table needs pyarrow: pip install 'skinnerlab[sweep]'") from None
+    require_pyarrow()
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
     columns = _columns(keys)
-    table = pa.table(
-        {name: pa.array([row.get(name) for row in rows], type=_arrow_type(name, rows)) for name in columns}
-    )
+    types = {name: _arrow_type(name, rows) for name in columns}  # first: a mixed column becomes JSON texts
+    table = pa.table({name: pa.array([row.get(name) for row in rows], type=types[name]) for name in columns})
     meta = {"protocol": protocol, "keys": list(keys)}
     table = table.replace_schema_metadata({_METADATA_KEY: json.dumps(meta).encode("utf-8")})
     write_replacing(
