@@ -120,8 +120,8 @@ def run_command(
 
         def advance(outcome: RunOutcome) -> None:
             counts[outcome.status] += 1
-            if outcome.status == "failed":
-                bar.console.print(f"run {outcome.run_id} failed: {outcome.error}", highlight=False)
+            if outcome.status == "failed" and bar.console.is_terminal:  # at once on a terminal; all again at the end
+                bar.console.print(f"run {outcome.run_id} failed: {outcome.error}", highlight=False, markup=False)
             shown = ", ".join(f"{count} {name}" for name, count in counts.items() if count)
             bar.update(task, advance=1, description=f"runs ({shown})")
 
