@@ -7,6 +7,8 @@ a stage instead of numbering it (``--set stages.shaping.trials=50``).
 
 from __future__ import annotations
 
+import copy
+
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any, get_args
@@ -84,9 +86,9 @@ def apply_override(data: dict[str, Any], override: Override) -> list[Problem]:
         index = _list_index(node, last)
         if index is None:
             return [Problem(override.source, 0, 0, f"no item '{last}' in {'.'.join(override.path[:-1])}")]
-        node[index] = override.value
+        node[index] = copy.deepcopy(override.value)
     elif isinstance(node, dict):
-        node[last] = override.value
+        node[last] = copy.deepcopy(override.value)  # a copy: later overrides edit the data, never the Override
     else:
         return [Problem(override.source, 0, 0, f"'{'.'.join(override.path[:-1])}' is not a mapping")]
     return []

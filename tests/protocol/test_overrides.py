@@ -48,3 +48,19 @@ def test_an_unknown_stage_is_a_problem_of_the_override() -> None:
 def test_a_fault_in_an_overridden_value_names_the_override() -> None:
     problem = override_problem(parse_override("stages.0.trials=x"), ("stages", 0, "trials"), "bad")
     assert str(problem) == "--set stages.0.trials=x: stages.0.trials: bad"
+
+
+def test_applying_an_override_never_changes_the_override() -> None:
+    """A mapping value is copied in: a later override of a key inside it edits the protocol's data, not the
+    Override, so the same overrides applied to a second protocol give the same result."""
+    whole, inner = parse_override("subject={kind: qlearning}"), parse_override("subject.alpha=0.5")
+    results = []
+    for _ in range(2):
+        data: dict[str, Any] = {"name": "p"}
+        assert apply_override(data, whole) == [] and apply_override(data, inner) == []
+        results.append(data["subject"])
+    assert results == [{"kind": "qlearning", "alpha": 0.5}] * 2
+    assert whole.value == {"kind": "qlearning"}
+    fresh: dict[str, Any] = {"name": "p"}
+    apply_override(fresh, whole)
+    assert fresh["subject"] == {"kind": "qlearning"}
