@@ -68,15 +68,16 @@ class Deletion(_Parameters):
     )
     subset_min_applications: Count = Field(10, description="Rule 3: both predictors need this many applications first.")
     cooldown: NonNegativeCount = Field(
-        300,
+        0,
         description="Steps for which a conjunction whose predictor was displaced (rules 2 and 3) is not made "
-        "a predictor of that reinforcer again (a reset lifts it; docs/model.md R20: no churn). §2.6 has none: 0.",
+        "a predictor of that reinforcer again (a reset lifts it). §2.6 has none, the default (docs/model.md R20: "
+        "300 was measured and did not help).",
     )
     subset_keeps_instrumental: bool = Field(
-        True,
-        description="Rule 3: the subset must keep the predictor's instrumental terms (its actions and AT(x):fut), "
-        "so a Pavlovian rule never replaces one that says what to do (docs/model.md R22); false is §2.6's literal "
-        "rule 3.",
+        False,
+        description="Rule 3: true asks the subset to keep the predictor's instrumental terms (its actions and "
+        "AT(x):fut), so a Pavlovian rule never replaces one that says what to do; false, the default, is §2.6's "
+        "literal rule 3 (docs/model.md R22: true was measured and did not help).",
     )
 
 
@@ -106,11 +107,12 @@ class Nonstationarity(_Parameters):
     )
 
 
-#: What ``preset: paper`` sets: the paper's literal reading of every choice where the defaults depart
-#: from it (docs/model.md, "Departures from the paper"): two picks on a tie and no cooldown (§2.6,
+#: What ``preset: paper`` sets: the paper's literal reading of every choice that was measured against
+#: another (docs/model.md, "Departures from the paper"): two picks on a tie and no cooldown (§2.6,
 #: R20), the pools of §2.3 joined as they stand (R21), growth at every receipt (§2.3, R7), literal
 #: rule 3 (§2.6, R22), and as many nonstationarity resets as the criterion calls for (§2.1.2, R11).
-#: Nested keys are the nested models' fields.
+#: The defaults depart from three of them, where the departure measurably helps: one pick on a tie,
+#: growth only on a trigger, one reset per reinforcer. Nested keys are the nested models' fields.
 PAPER_PRESET: dict[str, Any] = {
     "picks_on_tie": 2,
     "best_pools": "separate",
@@ -164,11 +166,11 @@ class SkinnerbotParameters(_Parameters):
     )
     picks_on_tie: Count = Field(
         1,
-        description="Candidates made predictors on a tie. §2.6 says two; one brings the predictors created "
-        "per DMTS run near the paper's 'about 300' (measured: median 446 instead of 794) and learns as well.",
+        description="Candidates made predictors on a tie. §2.6 says two; one creates far fewer predictors per "
+        "DMTS run, nearer the paper's 'about 300', and learns as well (docs/model.md R20, measured).",
     )
     best_pools: Literal["one", "separate", "predicates"] = Field(
-        "predicates",
+        "separate",
         description="How the pools of §2.3 are judged: 'predicates' judges single terms among single terms "
         "and joins a best predicate in every temporal form that held (PRESS(x) and PRESS(x):past); "
         "'separate' joins only the best terms themselves; 'one' judges terms and conjunctions together "
@@ -176,8 +178,9 @@ class SkinnerbotParameters(_Parameters):
     )
     grow_on: Literal["every-reward", "trigger"] = Field(
         "trigger",
-        description="Grow new conjunctions at every receipt of the reinforcer (docs/model.md R7), or only when a "
-        "predictor would be created (an unexpected reward or a false alarm since the last one).",
+        description="Grow new conjunctions at every receipt of the reinforcer (§2.3), or only when a predictor "
+        "would be created (an unexpected reward or a false alarm since the last one): as accurate, with far "
+        "fewer conjunctions to count at every step (docs/model.md R7, measured).",
     )
     stimulus_counting: Literal["onset", "presence"] = Field(
         "onset", description="A stimulus reinforcer counts as received at its onset, or on every step it is present."

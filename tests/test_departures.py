@@ -34,8 +34,8 @@ def test_a_variant_per_reading_of_the_preset_beside_the_default_and_the_whole_pr
     assert names[0] == "default" and names[-1] == "preset=paper"
     assert [v.name for v in departures.variants()] == names + [v.name for v in departures.sensitivity_variants()]
     assert [n.partition("=")[0] for n in names[1:-1]] == list(departures.flat(PAPER_PRESET))
-    assert "nonstationarity.max_resets=null" in names
-    assert "deletion.subset_keeps_instrumental=false" in names
+    assert "nonstationarity.max_resets=null" in names  # a departure of the default: flipped to the paper's
+    assert "deletion.subset_keeps_instrumental=true" in names  # the paper's reading: flipped to the alternative
 
 
 @pytest.mark.parametrize("variant", departures.variants(), ids=lambda v: v.name)

@@ -5,7 +5,7 @@ leave its decisions, and the predictors it creates and deletes, exactly as they 
 taken in another order, or a set iterated in another order, can change a run long after the step
 where they differ, so the whole run of one seed is pinned. A change to the model that is meant to
 change behaviour updates the fingerprint below, after checking learning across seeds
-(``python benchmarks/dmts_learning.py --seeds 10 --jobs 2 --final``).
+(``python benchmarks/departures.py``, whose table is in docs/model.md).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from skinnerlab.protocol import load_protocol
 from skinnerlab.records import PredictorRecord, RunRecord, StepRecord
 
 #: dmts.yaml, seed 0: (steps, sha256 of every decision and every predictor event).
-PINNED = (3773, "1d010aa5704d")
+PINNED = (3756, "ebf59734bfad")  # issue 13: the defaults re-measured (docs/model.md, "Departures")
 
 
 def fingerprint(sink: ListSink) -> str:

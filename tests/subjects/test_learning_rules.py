@@ -354,10 +354,11 @@ def _subset_case(preset: object = None, **deletion: object) -> tuple[Driver, int
 
 @TWO_PICKS
 def test_rule_3_keeps_a_rule_that_says_what_to_do() -> None:
-    """A Pavlovian subset (SEE(light), no action) never stands in for SEE(light) & PRESS(bar):
-    it cannot drive behaviour, and it is 'as good' only because the subject presses (docs/model.md)."""
+    """With ``deletion.subset_keeps_instrumental`` (docs/model.md R22; not the default), a Pavlovian subset
+    (SEE(light), no action) never stands in for SEE(light) & PRESS(bar): it cannot drive behaviour, and it
+    is 'as good' only because the subject presses."""
     # no margin: only SEE(light) (never a false alarm) is as good as the pair; PRESS(bar) is not
-    driver, _light_id, _pair_id = _subset_case(subset_merit_tolerance=0.0)
+    driver, _light_id, _pair_id = _subset_case(subset_merit_tolerance=0.0, subset_keeps_instrumental=True)
     light = driver.predictor(LIGHT_RULE)
     pair = driver.predictor("RECEIVE(water) ← SEE(light) & PRESS(bar)")
     for _ in range(15):
@@ -367,10 +368,10 @@ def test_rule_3_keeps_a_rule_that_says_what_to_do() -> None:
 
 
 @TWO_PICKS
-@pytest.mark.parametrize("literal", [{"subset_keeps_instrumental": False}, {"preset": "paper"}])
+@pytest.mark.parametrize("literal", [{}, {"subset_keeps_instrumental": False}, {"preset": "paper"}])
 def test_literal_rule_3_replaces_an_instrumental_rule_by_its_pavlovian_subset(literal: dict[str, object]) -> None:
-    """§2.6's literal rule 3 (docs/model.md R22: ``deletion.subset_keeps_instrumental`` false, or
-    ``preset: paper``): in the case above, SEE(light), which never had a false alarm and has no
+    """§2.6's literal rule 3 (docs/model.md R22: the default, ``deletion.subset_keeps_instrumental`` false,
+    and ``preset: paper``): in the case above, SEE(light), which never had a false alarm and has no
     action, does as well as SEE(light) & PRESS(bar) and so replaces it."""
     preset = literal.get("preset")
     deletion = {key: value for key, value in literal.items() if key != "preset"}
@@ -390,8 +391,9 @@ def test_literal_rule_3_replaces_an_instrumental_rule_by_its_pavlovian_subset(li
 @TWO_PICKS
 def test_rule_3_a_predictor_with_an_equally_good_subset_is_deleted() -> None:
     """The pair goes by rule 3 once PRESS(bar), a subset that keeps its action, is nearly as good
-    (merit within subset_merit_tolerance) and both have subset_min_applications applications."""
-    driver, _light_id, pair_id = _subset_case(subset_merit_tolerance=0.1)
+    (merit within subset_merit_tolerance) and both have subset_min_applications applications (with the
+    instrumental reading, so that SEE(light) is not the subset that replaces it)."""
+    driver, _light_id, pair_id = _subset_case(subset_merit_tolerance=0.1, subset_keeps_instrumental=True)
     press = driver.predictor(PRESS_RULE)
     pair = driver.predictor("RECEIVE(water) ← SEE(light) & PRESS(bar)")
     presses = 0
@@ -424,8 +426,10 @@ def test_rule_3_needs_enough_trials_of_both_predictors() -> None:
 @TWO_PICKS
 def test_rule_3_thresholds_are_settings() -> None:
     """With 3 applications enough and a wide margin, the pair goes as soon as both it and PRESS(bar)
-    have 3 applications."""
-    driver, _light_id, pair_id = _subset_case(subset_merit_tolerance=1.0, subset_min_applications=3)
+    have 3 applications (the instrumental reading, as above)."""
+    driver, _light_id, pair_id = _subset_case(
+        subset_merit_tolerance=1.0, subset_min_applications=3, subset_keeps_instrumental=True
+    )
     press = driver.predictor(PRESS_RULE)
     pair = driver.predictor("RECEIVE(water) ← SEE(light) & PRESS(bar)")
     for _ in range(3):

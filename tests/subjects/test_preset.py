@@ -43,9 +43,10 @@ def _value(parameters: SkinnerbotParameters, dotted: str) -> Any:
 PAPER = _flat(PAPER_PRESET)
 
 
-def test_the_preset_names_each_departure_and_each_differs_from_the_default() -> None:
-    """Every reading the preset changes is a parameter, and its paper value is not the default (a
-    preset entry equal to the default would claim a departure that is none)."""
+def test_the_preset_names_each_measured_reading_and_the_defaults_depart_from_three() -> None:
+    """Every reading measured against the paper's (docs/model.md, "Departures from the paper") is a key
+    of the preset; the default departs from the paper exactly where the departure measurably helped: one
+    pick on a tie (R20), growth on a trigger (R7), one reset per reinforcer (R11)."""
     default = SkinnerbotParameters()
     assert set(PAPER) == {
         "picks_on_tie",
@@ -55,8 +56,8 @@ def test_the_preset_names_each_departure_and_each_differs_from_the_default() -> 
         "deletion.subset_keeps_instrumental",
         "nonstationarity.max_resets",
     }
-    for key, paper in PAPER.items():
-        assert _value(default, key) != paper, key
+    departing = {key for key, paper in PAPER.items() if _value(default, key) != paper}
+    assert departing == {"picks_on_tie", "grow_on", "nonstationarity.max_resets"}
 
 
 def test_preset_paper_sets_every_literal_reading() -> None:
