@@ -4,17 +4,22 @@ title: Lever pressing, then extinction
 description: >
   Shifting reinforcement contingencies at their most dramatic (Touretzky & Saksida 1997,
   §2.1.2): reinforcement of a learned behaviour is discontinued. After magazine training (§3.1
-  stage 1), every press of the lever runs the pump (continuous reinforcement), then only every
-  second press within a trial does (a fixed ratio of 2, so HEAR(pump) ← PRESS(lever):past &
-  PRESS(lever) is the accurate rule, like the paper's match rule). In the last stage the same
-  one-press trials as in continuous reinforcement run, but the pump is withheld: pressing no
-  longer runs it. Animals press more, and more variably, at first, and eventually stop; the
-  skinnerbot's HEAR(pump) predictors turn unreliable, which should trigger its nonstationarity
-  reset (§2.1.2).
+  stage 1), every press of the lever runs the pump (continuous reinforcement, CRF, a free-operant
+  stage), so HEAR(pump) ← PRESS(lever) is learned at a reward rate near 1.0 (§2.4). In the last
+  stage the same CRF schedule runs with the pump withheld: pressing no longer runs it and no
+  water comes. Animals press more, and more variably, at first, and eventually stop; the
+  skinnerbot's established HEAR(pump) predictors turn unreliable, which triggers its
+  nonstationarity reset (§2.1.2). Changed in issue 13 §4 (docs/experiments.md): the reinforced
+  stages were one-press trials with a drink phase and an inter-trial interval, where presses ran
+  no pump, so HEAR(pump) ← PRESS(lever) was right about a third of the time, no pump predictor
+  was ever established and the reset never fired; and a fixed-ratio 2 stage came last, whose
+  PRESS(lever):past & PRESS(lever) was wrong on every press of the interval and the drink phase.
+  Now every press runs the pump until extinction, and extinction follows CRF directly, as in the
+  classical procedure (Skinner 1938).
 references:
   - "Touretzky, D. S. & Saksida, L. M. (1997). Operant conditioning in skinnerbots. Adaptive Behavior 5(3/4):219-247."
   - "Skinner, B. F. (1938). The Behavior of Organisms. Appleton-Century-Crofts."
-tags: [extinction, nonstationarity, fixed-ratio, free-operant, paper]
+tags: [extinction, nonstationarity, free-operant, paper]
 
 subject:
   kind: skinnerbot
@@ -44,38 +49,16 @@ stages:
       do: [pump := running]
 
   - name: continuous
-    description: Every press of the lever runs the pump; each press is a trial (continuous reinforcement).
-    trials: 40
-    trial: &one-press
-      phases:
-        lever:
-          on:
-            PRESS(lever): {do: [pump := running], outcome: correct, next: drink}
-          timeout: {after: 200, outcome: omission, next: end}
-        drink: &drink
-          on:
-            RECEIVE(water): {next: end}
-          timeout: {after: 4, next: end}
-      inter_trial: &iti uniform(9, 12)
-
-  - name: fixed-ratio
     description: >
-      The second press of a trial runs the pump (FR 2). The inter-trial interval outlasts
-      PRESS's persistence of 8 steps, so PRESS(lever):past marks the second press.
-    trials: 40
-    trial:
-      phases:
-        lever:
-          on:
-            PRESS(lever): {times: 2, do: [pump := running], outcome: correct, next: drink}
-          timeout: {after: 200, outcome: omission, next: end}
-        drink: *drink
-      inter_trial: *iti
+      Continuous reinforcement (CRF): every press of the lever runs the pump, wherever the
+      subject then is (§2.4).
+    steps: 600
+    schedule: {PRESS(lever): CRF, reinforce: [pump := running]}
 
   - name: extinction
     description: >
-      The one-press trials of continuous reinforcement again, with the pump withheld: pressing
-      no longer runs it and no water comes (§2.1.2). A session of 2000 steps.
+      The CRF schedule again, with the pump withheld: pressing no longer runs it and no water
+      comes (§2.1.2). A session of 2000 steps.
     steps: 2000
+    schedule: {PRESS(lever): CRF, reinforce: [pump := running]}
     extinction: {withhold: [pump]}
-    trial: *one-press

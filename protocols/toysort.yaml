@@ -12,7 +12,11 @@ description: >
   DROP-AT(loc1) and SENSE(reward) ← HOLDING(green-toy) & DROP-AT(loc3). The trainer's reward is
   the primary reinforcer SENSE(reward), felt the step after the rewarded action (§4.2: an action
   at t must be rewarded at t+1), so the trainer's button is a device that shows 'reward' for one
-  step and the reinforcer has no delay and no place.
+  step and the reinforcer has no delay and no place. Changed in issue 13 §4
+  (docs/experiments.md): the sorting stage ended at its first 18 of 20, after 20 trials, with
+  two or three errors behind it; the paper's two SENSE(reward) rules are created only after a
+  false alarm or an unexpected reward (§2.6), so they had had no chance to appear. It now runs 60
+  trials.
 references:
   - "Touretzky, D. S. & Saksida, L. M. (1997). Operant conditioning in skinnerbots. Adaptive Behavior 5(3/4):219-247."
 tags: [robot, discrimination, trainer-reward, shaping, paper]
@@ -97,10 +101,9 @@ stages:
   - name: sort
     description: >
       Bins on both sides; pink and green toys alternately; only a pink toy in the left bin
-      (loc1) or a green toy in the right bin (loc3) is rewarded (§4.2, stage 3). The stage ends
-      when 18 of the last 20 toys were sorted correctly.
-    trials: 100
-    criterion: {accuracy: 0.9, window: 20}
+      (loc1) or a green toy in the right bin (loc3) is rewarded (§4.2, stage 3). 60 toys, so
+      that the errors that make new predictors (§2.6) have time to happen.
+    trials: 60
     trial:
       variables:
         colour: alternate(pink-toy, green-toy)

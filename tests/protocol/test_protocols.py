@@ -212,7 +212,8 @@ def test_the_set_exercises_the_format(loaded: dict[str, Protocol]) -> None:
         "at_end",
         "when",
         "guarded transitions",
-        "times",
+        # "times" (a count of events, > 1) left with extinction.yaml's FR 2 stage (issue 13 §4);
+        # tests/engine/test_semantics.py runs it
         "Alternate",
         "OtherThan",
         "Uniform",
