@@ -72,6 +72,12 @@ class Deletion(_Parameters):
         description="Steps for which a conjunction whose predictor was displaced (rules 2 and 3) is not made "
         "a predictor of that reinforcer again (a reset lifts it; docs/model.md R20: no churn). §2.6 has none: 0.",
     )
+    cooldown_rule_1: bool = Field(
+        False,
+        description="Whether a conjunction whose predictor rule 1 deleted (false alarms) cools down too, for "
+        "'cooldown' steps, as after rules 2 and 3; false: it may be proposed again at once (docs/model.md R20; "
+        "measured in docs/experiments.md: the predictor economy).",
+    )
     subset_keeps_instrumental: bool = Field(
         True,
         description="Rule 3: the subset must keep the predictor's instrumental terms (its actions and AT(x):fut), "
@@ -166,6 +172,12 @@ class SkinnerbotParameters(_Parameters):
         1,
         description="Candidates made predictors on a tie. §2.6 says two; one brings the predictors created "
         "per DMTS run near the paper's 'about 300' (measured: median 446 instead of 794) and learns as well.",
+    )
+    creation_min_merit: Probability = Field(
+        0.0,
+        description="A candidate becomes a predictor only with at least this merit (§2.6 has no floor: 0). "
+        "Above M(1, 1) = 0.2, a conjunction rewarded once is never made a predictor: it needs a second reward "
+        "(measured in docs/experiments.md: the predictor economy).",
     )
     best_pools: Literal["one", "separate", "predicates"] = Field(
         "predicates",

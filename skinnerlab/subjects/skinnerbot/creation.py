@@ -3,7 +3,8 @@
 The candidates are the conjunctions of the reinforcer's table that held at the step before the
 reward, except those that are its predictors already and those whose predictor was displaced too
 recently (the cooldown, docs/model.md R20). The ones of top merit, and among them those with the fewest terms,
-are tied; ``picks_on_tie`` of them are chosen at random (§2.6 says two; the default is one).
+are tied; ``picks_on_tie`` of them are chosen at random (§2.6 says two; the default is one). With
+``creation_min_merit``, none is chosen unless the top merit reaches it (§2.6 has no floor).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ def chosen(
     cooldown: int,
     picks: int,
     rng: random.Random,
+    min_merit: float = 0.0,
 ) -> list[Conjunction]:
     """The conjunctions to make predictors of ``state``'s reinforcer at step ``t``; ``table`` is
     the satisfied conjunctions of its table."""
@@ -42,6 +44,8 @@ def chosen(
     if not scored:
         return []
     top = max(score for score, _ in scored)
+    if min_merit and top < min_merit:
+        return []  # no candidate good enough (creation_min_merit; §2.6 has no floor)
     tied = [c for score, c in scored if score >= top - 1e-12]
     fewest = min(len(c) for c in tied)
     tied = sorted((c for c in tied if len(c) == fewest), key=str)

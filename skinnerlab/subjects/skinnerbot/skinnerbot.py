@@ -47,6 +47,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
         self._request_discount = parameters.request_discount
         self._only_primary = parameters.reinforced_by == "primary"
         self._while_present = parameters.stimulus_counting == "presence"
+        self._cool_rule_1 = parameters.deletion.cooldown_rule_1
         self.deletion = DeletionRules(parameters.deletion, self.actions)
         self.conditioning = Conditioning(self.actions)
 
@@ -79,8 +80,8 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
 
     def _false_alarm(self, predictor: LivePredictor, t: int) -> None:
         if self.deletion.false_alarm(predictor):
-            # not a better rule's displacement: proposing it again is no churn
-            self._delete(predictor, t, RULE_1, cool_down=False)
+            # not a better rule's displacement: by default proposing it again is no churn (R20)
+            self._delete(predictor, t, RULE_1, cool_down=self._cool_rule_1)
         elif nonstationarity.turned_unreliable(predictor, self.parameters.nonstationarity):
             self._reset(predictor.reinforcer, t, f"predictor {predictor.id} turned unreliable")
 
@@ -139,6 +140,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
                     cooldown=parameters.deletion.cooldown,
                     picks=parameters.picks_on_tie,
                     rng=self.rng,
+                    min_merit=parameters.creation_min_merit,
                 ):
                     self._new_predictor(state, conjunction, t, reason=reason)
             grow(state, table, self.registry, parameters)
