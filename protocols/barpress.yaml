@@ -11,7 +11,7 @@ description: >
   trial, correct if the water is then collected. The subject should learn HEAR(pump) ← PRESS(bar)
   and, since PRESS(bar) is not available at the dispenser, CAN(PRESS(bar)) ← AT(ne-corner):fut,
   and then shuttle between the bar and the dispenser (§2.5), back to magazine training if it
-  stops drinking. Both stages' ends changed in issue 13 §4: see the note at the end of the file.
+  stops drinking. Magazine training's end changed in issue 13 §4: see the note at the end of the file.
 references:
   - "Touretzky, D. S. & Saksida, L. M. (1997). Operant conditioning in skinnerbots. Adaptive Behavior 5(3/4):219-247."
   - "Skinner, B. F. (1938). The Behavior of Organisms. Appleton-Century-Crofts."
@@ -48,16 +48,16 @@ stages:
     free_reinforcement:
       every: uniform(5, 15)
       do: [pump := running]
-    criterion: {reinforcers: 20}  # or after 600 steps; issue 13 §4, see the note at the end
+    criterion: {reinforcers: 30}  # or after 600 steps; issue 13 §4, see the note at the end
 
   - name: bar-press
     description: >
-      No more free pumps: only a press of the bar runs the pump (§2.4). Each press is a trial,
-      correct when the water is collected, incorrect when it is left. It ends at 18 of the last 20 and 80 waters
-      (issue 13 §4); below 3 of the last 10 the subject has lost the magazine habit: back to stage 1.
+      No more free pumps: only a press of the bar runs the pump (§2.4). Each press is a trial, correct when the
+      water is collected, incorrect when it is left. The stage ends once 18 of the last 20 presses were followed
+      by drinking; if fewer than 3 of the last 10 were, the subject has lost the magazine habit: back to stage 1.
     trials: 150
     steps: 6000
-    criterion: {accuracy: 0.9, window: 20, reinforcers: 80}
+    criterion: {accuracy: 0.9, window: 20}
     regress: {to: magazine, accuracy_below: 0.3, window: 10}
     trial:
       phases:
@@ -71,13 +71,9 @@ stages:
             PRESS(bar): {do: [pump := running], next: drink}  # every press runs the pump (§2.4)
           timeout: {after: 4, outcome: incorrect, next: end}
 
-# Issue 13 §4 (docs/experiments.md, made by benchmarks/experiments.py), two changes so that this is the
-# experiment of §2.4-§2.5:
-# - Magazine training ran a fixed 600 steps, long after HEAR(pump) had become a conditioned reinforcer,
-#   and each idle press of the bar meanwhile counted against PRESS(bar) in HEAR(pump)'s table (§2.3), so
-#   a fresher conjunction with extra terms (NOT(reinforced):past & PRESS(bar)) won the first creation and,
-#   being right, was never replaced (§2.6: with no false alarm no new predictor is made). The trainer now
-#   stops the free pumps after 20 waters, "at about this point in the training process" (§2.4).
-# - The bar-press stage ended at its first 18 of 20, after 20 presses, when the first right rules were a
-#   few applications old, before rule 3 (§2.6, at least 10 applications of both) could prune extra terms.
-#   It now also waits for 80 waters, a shuttle between the bar and the dispenser long enough for it (§2.5).
+# Issue 13 §4 (docs/experiments.md, made by benchmarks/experiments.py): magazine training ran a fixed 600
+# steps, long after HEAR(pump) had become a conditioned reinforcer, and each idle press of the bar meanwhile
+# counted against PRESS(bar) in HEAR(pump)'s table (§2.3). A conjunction grown later, with fresh counts, such as
+# NOT(reinforced):past & PRESS(bar), then won the first creation and, being right, was never replaced (§2.6:
+# with no false alarm no new predictor is made). The trainer now stops the free pumps after 30 waters, "at about
+# this point in the training process" (§2.4), or at 600 steps as before.

@@ -13,10 +13,15 @@ description: >
   the primary reinforcer SENSE(reward), felt the step after the rewarded action (§4.2: an action
   at t must be rewarded at t+1), so the trainer's button is a device that shows 'reward' for one
   step and the reinforcer has no delay and no place. Changed in issue 13 §4
-  (docs/experiments.md): the sorting stage ended at its first 18 of 20, after 20 trials, with
-  two or three errors behind it; the paper's two SENSE(reward) rules are created only after a
-  false alarm or an unexpected reward (§2.6), so they had had no chance to appear. It now runs 60
-  trials.
+  (docs/experiments.md): (1) DROP-AT(loc1) was available only at loc1, so the impasse at the
+  platform made CAN(DROP-AT(loc1)) a goal, learned in stage 1 as CAN(DROP-AT(loc1)) ← GOTO(loc1) &
+  HOLDING(pink-toy) (every toy was pink): the robot came to stage 3 already sorting by colour,
+  against §4.2 ("had not learned to make discriminations based on color or location"), and the
+  SENSE(reward) rules were never wrong enough to be refined. In §4.2 the robot "decides at time t
+  to lower its gripper and drop a pink toy in the bin to its left": DROP-AT(x) is now one action,
+  available wherever the robot holds a toy and bin x is there. (2) The sorting stage ended at
+  its first 18 of 20, after 20 trials, before the errors that create new predictors (§2.6) had
+  happened; it now runs 60 trials.
 references:
   - "Touretzky, D. S. & Saksida, L. M. (1997). Operant conditioning in skinnerbots. Adaptive Behavior 5(3/4):219-247."
 tags: [robot, discrimination, trainer-reward, shaping, paper]
@@ -60,8 +65,8 @@ box:
   actions:
     GOTO(*): always
     PICK-UP(toy): AT(loc2) & platform != empty & gripper = empty
-    DROP-AT(loc1): AT(loc1) & bin-left = present & gripper != empty
-    DROP-AT(loc3): AT(loc3) & bin-right = present & gripper != empty
+    DROP-AT(loc1): bin-left = present & gripper != empty  # into the bin to its left, from where it stands (§4.2)
+    DROP-AT(loc3): bin-right = present & gripper != empty
   reinforcers:
     SENSE(reward): {primary: true, when: trainer = reward, delay: 0}
 
