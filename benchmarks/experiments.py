@@ -476,7 +476,9 @@ ACCOUNTS = {
         "before most of the errors that create new predictors had happened. What is left: equivalent terms share the "
         "wins (`SEE(pink-toy):past` for `HOLDING(pink-toy)`, the toy having been seen on the platform), and the "
         "stage-1 rule `SENSE(reward) ← DROP-AT(loc1)` can survive beside the discriminating one, since rule 2 "
-        "displaces only after its minimum of applications.",
+        "displaces only after its minimum of applications. The protocol before sorted 18 of its last 20 in every "
+        "seed by construction (the stage stopped at its first 18 of 20). Now the last 20 of 60 are judged, with "
+        "exploration (0.15) still dropping some toys in the wrong bin.",
         "`toysort.yaml`: `DROP-AT(loc1)` and `DROP-AT(loc3)` are available wherever the robot holds a toy and the "
         "bin is there. The sorting stage runs 60 trials, with no early criterion.",
     ),
@@ -488,7 +490,8 @@ ACCOUNTS = {
         "predictors' success counts, and becomes 'temporarily more plastic'.",
         "Before the change, the cause was the protocol, as issue 13 found. In one-press trials with a drink phase "
         "and an inter-trial interval, presses outside the lever phase ran no pump, so `HEAR(pump) ← PRESS(lever)` "
-        "was right about a third of the time. No pump predictor was ever established (merit ≥ 0.7 over ≥ 10 "
+        "was often wrong (about two presses in three, in the traces read). No pump predictor was ever "
+        "established (merit ≥ 0.7 over ≥ 10 "
         "applications, R11), and the reset could not fire. The fixed-ratio 2 stage that came last had the same "
         "flaw. Under CRF the pump predictors are right nearly every time, so their first false alarms in "
         "extinction trip the reset at once. The burst comes from the model's selection: with no pump and no water "

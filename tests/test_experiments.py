@@ -258,5 +258,10 @@ def test_each_changed_experiment_is_measured_on_its_protocol_before_the_change()
     names = {e.name: [v.name for v in experiments.variants_of(e)] for e in experiments.EXPERIMENTS.values()}
     assert "default, protocol before" in names["extinction"] and "default, protocol before" not in names["dmts"]
     assert all(n[:2] == ["default", "preset=paper"] for n in names.values())
-    old = experiments.protocol_text("extinction", experiments.BEFORE)
-    assert "fixed-ratio" in old and old != experiments.protocol_text("extinction", None)
+    assert experiments.protocol_text("extinction", None) == (ROOT / "protocols" / "extinction.yaml").read_text()
+    assert all(
+        v.revision == experiments.BEFORE
+        for e in experiments.EXPERIMENTS.values()
+        for v in experiments.variants_of(e)
+        if v.name == "default, protocol before"
+    )
