@@ -73,6 +73,12 @@ class Deletion(_Parameters):
         "a predictor of that reinforcer again (a reset lifts it). §2.6 has none, the default (docs/model.md R20: "
         "300 was measured and did not help).",
     )
+    cooldown_rule_1: bool = Field(
+        False,
+        description="Whether a conjunction whose predictor rule 1 deleted (false alarms) cools down too, for "
+        "'cooldown' steps, as after rules 2 and 3; false: it may be proposed again at once (docs/model.md R20; "
+        "measured in docs/experiments.md: the predictor economy).",
+    )
     subset_keeps_instrumental: bool = Field(
         False,
         description="Rule 3: true asks the subset to keep the predictor's instrumental terms (its actions and "
@@ -168,6 +174,12 @@ class SkinnerbotParameters(_Parameters):
         1,
         description="Candidates made predictors on a tie. §2.6 says two; one creates far fewer predictors per "
         "DMTS run, nearer the paper's 'about 300', and learns as well (docs/model.md R20, measured).",
+    )
+    creation_min_merit: Probability = Field(
+        0.0,
+        description="A candidate becomes a predictor only with at least this merit (§2.6 has no floor: 0). "
+        "Above M(1, 1) = 0.2, a conjunction rewarded once is never made a predictor: it needs a second reward "
+        "(measured in docs/experiments.md: the predictor economy).",
     )
     best_pools: Literal["one", "separate", "predicates"] = Field(
         "separate",
