@@ -23,6 +23,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from measured_block import with_measured
+
 from skinnerlab.batch import parse_seeds
 from skinnerlab.compare import (
     CompareResult,
@@ -43,8 +45,6 @@ ROOT = Path(__file__).resolve().parents[1]
 PROTOCOLS = ("dmts", "barpress", "toysort", "fr", "chained-schedule")
 SUBJECTS = "skinnerbot,qlearning,qlearning:history=3,sarsa,actor-critic,random"
 LEARNER = "qlearning:history=3"
-BEGIN = "<!-- measured:begin -->"
-END = "<!-- measured:end -->"
 FINAL_TRIALS = 100_000
 """The delayed-match stage's trial count in the budget run: more than any budget holds, so the step limit ends it."""
 
@@ -159,14 +159,6 @@ def measured(args: argparse.Namespace) -> str:
         text, _ = budget_section(results["dmts"], args.learner, args.budget, seeds, args.jobs, args.out)
         parts.append(text)
     return "\n\n".join(parts) + "\n"
-
-
-def with_measured(doc: str, text: str) -> str:
-    """The document with ``text`` between its markers."""
-    start, end = doc.find(BEGIN), doc.find(END)
-    if start < 0 or end < start:
-        raise SystemExit(f"the document needs the markers {BEGIN} and {END}, in that order")
-    return doc[: start + len(BEGIN)] + "\n" + text + doc[end:]
 
 
 def main() -> None:

@@ -1,7 +1,8 @@
 """Experiment: each departure from the paper, measured against the paper's reading (issue 13 §1; docs/model.md,
 "Departures from the paper").
 
-    python benchmarks/departures.py                                   # DMTS seeds 100..119, others 100..109, 2 jobs
+    python benchmarks/departures.py --write docs/model.md             # DMTS seeds 100..139, others 100..109, 2 jobs
+    python benchmarks/departures.py --check docs/model.md             # exit 1 when the doc's table is stale
     python benchmarks/departures.py --seeds 100..102 --other-seeds 100..102     # a reduced setting
     python benchmarks/departures.py --variants default preset=paper picks_on_tie
 
@@ -32,6 +33,8 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from measured_block import is_stale, with_measured
 
 from skinnerlab.batch import parse_seeds
 from skinnerlab.engine import Engine, ListSink
@@ -266,12 +269,24 @@ def seeds_text(seeds: Sequence[int]) -> str:
     return ",".join(map(str, seeds))
 
 
+BEGIN, END = "<!-- departures:begin -->", "<!-- departures:end -->"
+"""The markers of docs/model.md's measured block, which ``--write`` replaces and ``--check`` compares."""
+
+
+def measured_text(command: str, chosen: Sequence[Variant], figures: Iterable[Figures]) -> str:
+    """The measured block's text: the command that made it, then the table (no timings: it must be
+    reproducible)."""
+    return f"`{command}`:\n\n{table(chosen, figures)}\n"
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--seeds", default="100..119", help="DMTS seeds (e.g. 100..119 or 1,5,9)")
+    parser.add_argument("--seeds", default="100..139", help="DMTS seeds (e.g. 100..139 or 1,5,9)")
     parser.add_argument("--other-seeds", default="100..109", help="barpress and toysort seeds")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--variants", nargs="*", help="a subset of the variants, by name or parameter")
+    parser.add_argument("--write", type=Path, help="replace the measured block of this document (docs/model.md)")
+    parser.add_argument("--check", type=Path, help="exit 1 when this document's measured block is not today's")
     args = parser.parse_args(argv)
     seeds, other_seeds = parse_seeds(args.seeds), parse_seeds(args.other_seeds)
     chosen = chosen_variants(args.variants)
@@ -284,6 +299,15 @@ def main(argv: Sequence[str] | None = None) -> None:
     print(f"`{command}` ({len(work)} runs, {seconds:.0f} s on {args.jobs} processes):\n")
     print(table(chosen, figures))
     sys.stdout.flush()
+    measured = measured_text(command, chosen, figures)
+    if args.write is not None:
+        doc = args.write.read_text(encoding="utf-8")
+        args.write.write_text(with_measured(doc, measured, BEGIN, END), encoding="utf-8")
+        print(f"wrote the measured block of {args.write}")
+    if args.check is not None:
+        if is_stale(args.check.read_text(encoding="utf-8"), measured, BEGIN, END):
+            raise SystemExit(f"{args.check}: the measured block is stale; rerun with --write {args.check}")
+        print(f"{args.check}: the measured block is up to date")
 
 
 if __name__ == "__main__":

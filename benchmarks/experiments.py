@@ -331,7 +331,10 @@ OLD = Variant("default, protocol before", (), BEFORE)
 PROPOSALS = (
     Variant("creation_min_merit=0.201", ("subject.creation_min_merit=0.201",)),
     Variant("creation_min_merit=0.25", ("subject.creation_min_merit=0.25",)),
-    Variant("deletion.cooldown_rule_1=true", ("subject.deletion.cooldown_rule_1=true",)),
+    Variant(
+        "deletion.cooldown=300, cooldown_rule_1=true",
+        ("subject.deletion.cooldown=300", "subject.deletion.cooldown_rule_1=true"),
+    ),
 )
 """Readings measured beside the presets for DMTS's predictor economy, and what they cost elsewhere."""
 
@@ -497,12 +500,12 @@ ACCOUNTS = {
         "extinction trip the reset at once. The burst comes from the model's selection: with no pump and no water "
         "there is no trip to the dispenser, and while a pump predictor lives the rat presses at every step it can. "
         "After a reset the predictors' counts are zero, so rule 1 deletes them after about five false alarms (D(0, "
-        "5) = 0.286 < 0.3), which cuts the burst short. What is left is a model cause in the defaults: "
+        "5) = 0.286 < 0.3), which cuts the burst short. A model cause was in the defaults before issue 13: "
         "`nonstationarity.max_resets` = 1 (R11). Two presses in a row leave the pump running, so its onset (R23) "
         "does not come again, the second press is a false alarm, and that one miss of a near-perfect predictor "
-        "spends the reinforcer's only reset during CRF. The reset in extinction is then missing in those seeds (see "
-        "'a HEAR(pump) reset already before extinction'). `preset: paper` (no limit) resets in every seed, and "
-        "without the one reset's long survival of the old predictors it shows less of a burst.",
+        "spent the reinforcer's only reset during CRF, so the reset in extinction was missing in about half the "
+        "seeds. The default is now the paper's (no limit; docs/model.md R11): a reset during CRF (see 'a HEAR(pump) "
+        "reset already before extinction') no longer keeps the one in extinction from firing.",
         "`extinction.yaml`: magazine training, then a free-operant CRF stage (every press runs the pump, 600 steps), "
         "then the same CRF schedule with the pump withheld for 2000 steps. The one-press trials and the FR 2 stage "
         "are gone.",
@@ -515,10 +518,12 @@ ACCOUNTS = {
         "perfect, the program keeps trying new predictors.)'",
         "The extra predictors come from *creation*, not from churn. Each trigger of §2.6 (an unexpected reward, or "
         "a reward after a false alarm) makes one predictor (`picks_on_tie` = 1) whenever any candidate is left, and "
-        "most are made in the final stage. Re-creations of a rule made before are about a third. Cooling rule 1's "
-        "deletions down as well (`deletion.cooldown_rule_1`) cuts them, but barely changes the total, because "
-        "another candidate takes each cooled one's place. What makes the triggers fruitful is the candidates of "
-        "merit M(1, n) ≤ 0.206: conjunctions rewarded once. Growth (§2.3) adds conjunctions that count from zero at "
+        "most are made in the final stage. Re-creations of a rule made before are about two fifths. A cooldown of "
+        "300 steps that rule 1's deletions go on too (`deletion.cooldown`, `deletion.cooldown_rule_1`) cuts the "
+        "re-creations but barely changes the total, because another candidate takes each cooled one's place. "
+        "What makes the triggers "
+        "fruitful is the candidates of merit M(1, n) ≤ 0.206: conjunctions rewarded once. Growth (§2.3) adds "
+        "conjunctions that count from zero at "
         "each trigger, and at the next unexpected `SEE(switch1)` at a trial's start the freshest of them is the top "
         "candidate, rewarded once in one or two samples. A floor on the candidate's merit at creation "
         "(`creation_min_merit`, a reading the paper does not have) refuses those. At 0.201 it refuses a "
@@ -526,8 +531,9 @@ ACCOUNTS = {
         "M(1, n) is 0.206), so a rule needs a second reward before it is made. The cost: the share for "
         "`SEE(switch1)`/`SEE(switch2)` falls below the paper's two thirds, since those are the goals whose "
         "candidates are poorest. The tables of the other experiments show what the floor does there.",
-        "Nothing in the protocol. Two parameters were added, both off by default, so every default run is "
-        "byte-identical: `creation_min_merit` (0.0) and `deletion.cooldown_rule_1` (false).",
+        "Nothing in the protocol. Two parameters were added, both off by default as §2.6 has neither: "
+        "`creation_min_merit` (0.0) and `deletion.cooldown_rule_1` (false). `creation_min_merit` = 0.201 is the "
+        "reading to take for the paper's economy: it brings the count near 300 at the costs shown.",
     ),
 }
 

@@ -119,7 +119,7 @@ def document(measured: dict[str, Measured], command: str, out: str, first: int) 
         f"Made by `{command}` (traces in `{out}/default/` and `{out}/paper/`).",
         f"{default.seeds} seeds per preset; every stage completed by {default.completed} with the default preset "
         f"and {paper.completed} with `preset: paper` (every literal reading of the paper; see "
-        "[the departures](model.md#departures-from-the-paper-and-preset-paper)).",
+        "[the departures](model.md#departures)).",
         "Accuracy is judged on scored trials: a correction trial offers only the correct switch, so it is left out.",
         "",
         "| | paper (a typical run) | default preset: median (range) | `preset: paper`: median (range) |",

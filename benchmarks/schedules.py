@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from measured_block import is_stale, with_measured
+
 from skinnerlab.trace.analyses import detection_table, matching
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,8 +46,6 @@ PROTOCOLS = (
     "go-no-go",
 )
 SUBJECTS = ("own", "random")  # the protocol's own subject (the skinnerbot), then the random subject
-BEGIN = "<!-- measured:begin -->"
-END = "<!-- measured:end -->"
 DASH = "—"
 
 
@@ -271,20 +271,6 @@ def table(
     return "\n".join(lines) + "\n"
 
 
-def with_table(doc: str, measured: str) -> str:
-    """``doc`` with the text between the markers replaced by ``measured``; a clear error if a marker is missing."""
-    start = doc.find(BEGIN)
-    end = doc.find(END)
-    if start < 0 or end < start:
-        raise SystemExit(f"the document needs the markers {BEGIN} and {END}, in that order")
-    return doc[: start + len(BEGIN)] + "\n" + measured + doc[end:]
-
-
-def is_stale(doc: str, measured: str) -> bool:
-    """Whether the doc's table differs from ``measured``."""
-    return with_table(doc, measured) != doc
-
-
 # --- running ---------------------------------------------------------------------------------------------------------
 
 
@@ -375,7 +361,7 @@ def main() -> None:
         stale = is_stale(doc, measured)
         print(f"{args.doc}: the measured table is {'stale' if stale else 'up to date'}")
         sys.exit(1 if stale else 0)
-    args.doc.write_text(with_table(doc, measured), encoding="utf-8")
+    args.doc.write_text(with_measured(doc, measured), encoding="utf-8")
     print(f"wrote the measured table of {args.doc}")
     if not args.no_plots:
         cumulative_plots(paths, args.doc.parent / "img")

@@ -21,6 +21,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from measured_block import with_measured
+
 from skinnerlab.batch import parse_seeds
 from skinnerlab.errors import SkinnerlabError
 from skinnerlab.plots import sweep_plot
@@ -32,7 +34,6 @@ ROOT = Path(__file__).resolve().parents[1]
 DMTS = ROOT / "protocols" / "dmts.yaml"
 GRID = ("subject.persistence.PRESS=2..12:2", "subject.exploration=0,0.1,0.2")
 STAGE = "delayed-match"
-BEGIN, END = "<!-- measured:begin -->", "<!-- measured:end -->"
 
 
 def _number(value: float | None, digits: int) -> str:
@@ -90,14 +91,6 @@ def measured(seeds_text: str, directory: Path) -> str:
     most_sensitive = max(spans, key=lambda key: spans[key][1] - spans[key][0])
     lines.append(f"- DMTS accuracy is the more sensitive to {most_sensitive}.")
     return "\n".join(lines) + "\n"
-
-
-def with_measured(doc: str, text: str) -> str:
-    """The document with ``text`` between its markers."""
-    start, end = doc.find(BEGIN), doc.find(END)
-    if start < 0 or end < start:
-        raise SystemExit(f"the document needs the markers {BEGIN} and {END}, in that order")
-    return doc[: start + len(BEGIN)] + "\n" + text + doc[end:]
 
 
 def main() -> None:

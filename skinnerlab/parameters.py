@@ -102,9 +102,10 @@ class Nonstationarity(_Parameters):
         "in their recent window ('failing').",
     )
     max_resets: Count | None = Field(
-        1,
-        description="Resets allowed per reinforcer; none = no limit. One: the contingencies of a staged "
-        "protocol change once per reinforcer, and later failures are mostly the subject's own errors.",
+        None,
+        description="Resets allowed per reinforcer; none (the default, §2.1.2) = each time the criterion holds. "
+        "One was a departure for staged protocols, whose contingencies change once per reinforcer; measured, "
+        "it does not help DMTS and spends extinction's reset early (docs/model.md R11).",
     )
     clears: Literal["tables-and-predictors", "predictors"] = Field(
         "tables-and-predictors",
@@ -117,8 +118,8 @@ class Nonstationarity(_Parameters):
 #: another (docs/model.md, "Departures from the paper"): two picks on a tie and no cooldown (§2.6,
 #: R20), the pools of §2.3 joined as they stand (R21), growth at every receipt (§2.3, R7), literal
 #: rule 3 (§2.6, R22), and as many nonstationarity resets as the criterion calls for (§2.1.2, R11).
-#: The defaults depart from three of them, where the departure measurably helps: one pick on a tie,
-#: growth only on a trigger, one reset per reinforcer. Nested keys are the nested models' fields.
+#: The defaults depart from two of them, where the departure measurably helps: one pick on a tie and
+#: growth only on a trigger. Nested keys are the nested models' fields.
 PAPER_PRESET: dict[str, Any] = {
     "picks_on_tie": 2,
     "best_pools": "separate",

@@ -1,6 +1,10 @@
-"""Shared pytest fixtures: a fixed terminal width and a typer CliRunner; hypothesis without deadlines."""
+"""Shared pytest fixtures: a fixed terminal width and a typer CliRunner; hypothesis without deadlines; the
+benchmark scripts importable, as they import their siblings when run (``from departures import ...``)."""
 
 from __future__ import annotations
+
+import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import settings
@@ -10,6 +14,10 @@ from typer.testing import CliRunner
 # when the shared 2-core machine is busy, so no property test has one (a test's own settings still win).
 settings.register_profile("skinnerlab", deadline=None)
 settings.load_profile("skinnerlab")
+
+BENCHMARKS = str(Path(__file__).resolve().parents[1] / "benchmarks")
+if BENCHMARKS not in sys.path:
+    sys.path.append(BENCHMARKS)  # appended: nothing there may shadow the package or the standard library
 
 
 @pytest.fixture(autouse=True)

@@ -10,6 +10,7 @@ from types import ModuleType
 from typing import Any
 
 import pytest
+from measured_block import is_stale, with_measured
 
 from skinnerlab.parameters import PAPER_PRESET
 from skinnerlab.protocol import load_protocol
@@ -34,8 +35,8 @@ def test_a_variant_per_reading_of_the_preset_beside_the_default_and_the_whole_pr
     assert names[0] == "default" and names[-1] == "preset=paper"
     assert [v.name for v in departures.variants()] == names + [v.name for v in departures.sensitivity_variants()]
     assert [n.partition("=")[0] for n in names[1:-1]] == list(departures.flat(PAPER_PRESET))
-    assert "nonstationarity.max_resets=null" in names  # a departure of the default: flipped to the paper's
-    assert "deletion.subset_keeps_instrumental=true" in names  # the paper's reading: flipped to the alternative
+    assert "picks_on_tie=2" in names  # a departure of the default: flipped to the paper's
+    assert "nonstationarity.max_resets=1" in names  # the paper's reading: flipped to the alternative
 
 
 @pytest.mark.parametrize("variant", departures.variants(), ids=lambda v: v.name)
@@ -164,3 +165,18 @@ def test_one_real_run_measures_its_trials_and_predictors() -> None:
     assert 0.0 <= first.accuracy <= 1.0 and first.created > 0
     assert first.conjunctions > 0  # the learner's registry was read
     assert departures.run_one(job) == first
+
+
+def test_the_measured_block_is_the_command_then_the_table_between_its_own_markers() -> None:
+    chosen = [departures.Variant("default", ())]
+    figures = _figures("default", "dmts", [0.9], [400], [25])
+    text = departures.measured_text("python benchmarks/departures.py --seeds 1..1", chosen, figures)
+    assert text.startswith("`python benchmarks/departures.py --seeds 1..1`:\n\n| Variant |")
+    assert text.endswith("|\n")
+    doc = f"# A\n\ntext before\n{departures.BEGIN}\nold table\n{departures.END}\ntext after\n"
+    new = with_measured(doc, text, departures.BEGIN, departures.END)
+    assert new == f"# A\n\ntext before\n{departures.BEGIN}\n{text}{departures.END}\ntext after\n"
+    assert not is_stale(new, text, departures.BEGIN, departures.END)
+    assert is_stale(doc, text, departures.BEGIN, departures.END)
+    with pytest.raises(SystemExit, match="<!-- departures:begin -->"):
+        with_measured("# no markers\n", text, departures.BEGIN, departures.END)

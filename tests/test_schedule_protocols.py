@@ -16,6 +16,7 @@ from types import ModuleType, SimpleNamespace
 from typing import Any
 
 import pytest
+from measured_block import BEGIN, END
 
 from skinnerlab.language.schedule import Interval
 from skinnerlab.protocol import load_protocol
@@ -292,17 +293,17 @@ def test_the_table_pairs_the_skinnerbot_with_the_random_subject(script: ModuleTy
 
 
 def test_the_table_goes_between_the_markers_and_staleness_is_detected(script: ModuleType) -> None:
-    doc = f"# Schedules\n\nprose\n\n{script.BEGIN}\nold table\n{script.END}\n\nmore prose\n"
-    updated = script.with_table(doc, "new table\n")
-    assert updated == f"# Schedules\n\nprose\n\n{script.BEGIN}\nnew table\n{script.END}\n\nmore prose\n"
+    doc = f"# Schedules\n\nprose\n\n{BEGIN}\nold table\n{END}\n\nmore prose\n"
+    updated = script.with_measured(doc, "new table\n")
+    assert updated == f"# Schedules\n\nprose\n\n{BEGIN}\nnew table\n{END}\n\nmore prose\n"
     assert script.is_stale(doc, "new table\n")
     assert not script.is_stale(updated, "new table\n")
     with pytest.raises(SystemExit, match="markers"):
-        script.with_table("no markers here", "x")
+        script.with_measured("no markers here", "x")
 
 
 def test_the_doc_has_the_markers_and_names_every_protocol(script: ModuleType) -> None:
     doc = (ROOT / "docs" / "schedules.md").read_text(encoding="utf-8")
-    assert doc.index(script.BEGIN) < doc.index(script.END)
+    assert doc.index(BEGIN) < doc.index(END)
     for name in script.PROTOCOLS:
         assert f"{name}.yaml" in doc

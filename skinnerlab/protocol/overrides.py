@@ -8,7 +8,6 @@ a stage instead of numbering it (``--set stages.shaping.trials=50``).
 from __future__ import annotations
 
 import copy
-
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any, get_args

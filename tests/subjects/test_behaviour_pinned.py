@@ -18,7 +18,7 @@ from skinnerlab.protocol import load_protocol
 from skinnerlab.records import PredictorRecord, RunRecord, StepRecord
 
 #: dmts.yaml, seed 0: (steps, sha256 of every decision and every predictor event).
-PINNED = (3756, "ebf59734bfad")  # issue 13: the defaults re-measured (docs/model.md, "Departures")
+PINNED = (3833, "ec8ff5ce4968")  # issue 13: the defaults re-measured (docs/model.md, "Departures")
 
 
 def fingerprint(sink: ListSink) -> str:

@@ -56,8 +56,8 @@ def bar_pressing_learnt(seed: int) -> bool:
 
 
 def test_bar_pressing_learns_the_pump_and_the_can_goal_and_shuttles() -> None:
-    """Measured: the whole outcome in 7 of seeds 0-7 (all but 6; 4 of 8 before barpress.yaml's magazine training
-    was cut short in issue 13 §4). Where it is not, the learner may settle on
+    """Measured: the whole outcome in 6 of seeds 0-7 and 21 of seeds 0-29 (3 of 8 before barpress.yaml's magazine
+    training was cut short in issue 13 §4). Where it is not, the learner may settle on
     a correct but larger rule, such as HEAR(pump) ← GOTO(ne-corner):prev & PRESS(bar); with no false
     alarm and no unexpected pump left it stops creating predictors (§2.6: "a strictly minimal set of
     predictors is not always attained"), and that rule, never blocked at the dispenser, raises no

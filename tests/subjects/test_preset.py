@@ -46,7 +46,7 @@ PAPER = _flat(PAPER_PRESET)
 def test_the_preset_names_each_measured_reading_and_the_defaults_depart_from_three() -> None:
     """Every reading measured against the paper's (docs/model.md, "Departures from the paper") is a key
     of the preset; the default departs from the paper exactly where the departure measurably helped: one
-    pick on a tie (R20), growth on a trigger (R7), one reset per reinforcer (R11)."""
+    pick on a tie (R20) and growth on a trigger (R7)."""
     default = SkinnerbotParameters()
     assert set(PAPER) == {
         "picks_on_tie",
@@ -57,7 +57,7 @@ def test_the_preset_names_each_measured_reading_and_the_defaults_depart_from_thr
         "nonstationarity.max_resets",
     }
     departing = {key for key, paper in PAPER.items() if _value(default, key) != paper}
-    assert departing == {"picks_on_tie", "grow_on", "nonstationarity.max_resets"}
+    assert departing == {"picks_on_tie", "grow_on"}
 
 
 def test_preset_paper_sets_every_literal_reading() -> None:
