@@ -58,7 +58,7 @@ from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_o
 from skinnerlab.records import StageRecord, StepRecord, TrialRecord
 from skinnerlab.run import applied_max_steps, trace_metadata
 from skinnerlab.subjects import Decision, Observation, Subject
-from skinnerlab.trace.ownership import is_skinnerlab_trace
+from skinnerlab.trace.ownership import is_skinnerlab_trace, written_by_skinnerlab
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -319,7 +319,7 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
         check_output(path, force=self._force, what="a trace", ours=is_skinnerlab_trace, inputs=inputs, error=TraceError)
         partial = partial_path(path)
         try:
-            clear_partial(partial, is_skinnerlab_trace, TraceError)
+            clear_partial(partial, written_by_skinnerlab, TraceError)
         except OSError as error:
             raise TraceError(f"cannot write {partial}: {error.strerror or error}") from None
         metadata = trace_metadata(loaded, seed, self._requested_max_steps)

@@ -37,7 +37,7 @@ from skinnerlab.protocol.model import Box, Protocol
 from skinnerlab.records import PredictorRecord, Record, StageRecord, StepRecord, TrainerRecord
 from skinnerlab.subjects import SUBJECT_KINDS, UnavailableSubjectError
 from skinnerlab.trace.layout import MAGIC as MCAP_MAGIC
-from skinnerlab.trace.ownership import TRACE_FORMAT, is_skinnerlab_trace
+from skinnerlab.trace.ownership import TRACE_FORMAT, is_skinnerlab_trace, written_by_skinnerlab
 
 if TYPE_CHECKING:
     from skinnerlab.trace import TraceWriter
@@ -284,7 +284,8 @@ def _open_trace(
     check_output(path, force=force, what="a trace", ours=is_skinnerlab_trace, inputs=inputs, error=TraceError)
     partial = partial_path(path)
     try:
-        clear_partial(partial, is_skinnerlab_trace, TraceError)
+        # a partial is ours if skinnerlab's writer began it: a kill may cut it before the run's metadata is whole
+        clear_partial(partial, written_by_skinnerlab, TraceError)
     except OSError as error:
         raise TraceError(f"cannot write {partial}: {error.strerror or error}") from None
     attachments = [

@@ -52,7 +52,7 @@ from skinnerlab.sweep_results import (
     stage_rows,
     write_results,
 )
-from skinnerlab.trace.ownership import is_skinnerlab_trace
+from skinnerlab.trace.ownership import is_skinnerlab_trace, written_by_skinnerlab
 
 if TYPE_CHECKING:
     from skinnerlab.errors import Problem
@@ -340,7 +340,7 @@ def _store_shipped(outcome: RunOutcome, directory: Path) -> RunOutcome:
     data = outcome.trace
     try:
         check_output(path, force=True, what="a trace", ours=is_skinnerlab_trace, error=TraceError)
-        write_replacing(path, lambda partial: partial.write_bytes(data), ours=is_skinnerlab_trace, error=TraceError)
+        write_replacing(path, lambda partial: partial.write_bytes(data), ours=written_by_skinnerlab, error=TraceError)
     except TraceError as error:
         return RunOutcome(outcome.run_id, "failed", error=str(error))
     return RunOutcome(outcome.run_id, outcome.status, outcome.rows, seconds=outcome.seconds)

@@ -6,6 +6,7 @@ import hashlib
 import json
 import os
 import signal
+import struct
 from pathlib import Path
 
 import pytest
@@ -272,14 +273,20 @@ def test_the_same_run_from_another_directory_gives_the_same_bytes(
     assert str(tmp_path) not in json.dumps(read_trace(tmp_path / "two.mcap").metadata)
 
 
+@pytest.mark.parametrize("cut", ["half", "header"])
 def test_a_partial_trace_left_by_a_killed_run_is_replaced_and_anything_else_in_its_place_refused(
-    runner: CliRunner, in_tmp: Path
+    runner: CliRunner, in_tmp: Path, cut: str
 ) -> None:
+    """A partial left by a killed run is replaced, wherever the kill cut it: half written, or just past the MCAP
+    header (skinnerlab's, naming its writer), before the run's metadata was whole (a sweep's worker killed at
+    the start of a run, its run then retried)."""
     arguments = ["run", DMTS, "--subject", "random", "--max-steps", "200", "--out", "run.mcap"]
     assert runner.invoke(app, arguments).exit_code == 0
     whole = (in_tmp / "run.mcap").read_bytes()
+    _, header_length = struct.unpack("<BQ", whole[8:17])  # the magic, then the Header record
+    end = len(whole) // 2 if cut == "half" else 17 + header_length + 5
     (in_tmp / "run.mcap").rename(in_tmp / "run.mcap.partial")
-    (in_tmp / "run.mcap.partial").write_bytes(whole[: len(whole) // 2])  # as a SIGKILL leaves it
+    (in_tmp / "run.mcap.partial").write_bytes(whole[:end])  # as a SIGKILL leaves it
     assert runner.invoke(app, arguments).exit_code == 0
     assert sorted(p.name for p in in_tmp.iterdir()) == ["run.mcap"] and (in_tmp / "run.mcap").read_bytes() == whole
     (in_tmp / "other.mcap.partial").write_text("my notes, by chance so named\n")
