@@ -14,7 +14,7 @@ import pytest
 from typer.testing import CliRunner
 
 from skinnerlab.cli import app
-from skinnerlab.cli.train_app import Feed, TrainerApp
+from skinnerlab.cli.train_app import PACES, Feed, TrainerApp
 from skinnerlab.run import LiveRun
 from skinnerlab.trace import read_trace
 
@@ -62,7 +62,9 @@ def test_space_runs_and_pauses_and_s_takes_one_step(tmp_path: Path) -> None:
         engine = trainer.live.engine
         await pilot.pause(0.1)  # type: ignore[attr-defined]
         seen["paused at start"] = engine.t
-        await press(pilot, "x", "space")  # as fast as it goes
+        # 128 steps a second (not as fast as it goes: a fast machine would finish the run before the pause key)
+        await press(pilot, *["plus"] * (PACES.index(128) - trainer.pace), "space")
+        assert PACES[trainer.pace] == 128
         for _ in range(100):
             await pilot.pause(0.02)  # type: ignore[attr-defined]
             if engine.t > 20:
