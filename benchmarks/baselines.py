@@ -23,7 +23,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from measured_block import with_measured
+from measured_block import write_or_check
 
 from skinnerlab.batch import parse_seeds
 from skinnerlab.compare import (
@@ -181,13 +181,7 @@ def main() -> None:
         text = measured(args)
     except SkinnerlabError as error:
         raise SystemExit(f"error: {error}") from None
-    doc = args.doc.read_text(encoding="utf-8")
-    if args.check:
-        stale = with_measured(doc, text) != doc
-        print(f"{args.doc}: the measured part is {'stale' if stale else 'up to date'}")
-        sys.exit(1 if stale else 0)
-    args.doc.write_text(with_measured(doc, text), encoding="utf-8")
-    print(f"wrote the measured part of {args.doc}")
+    write_or_check(args.doc, text, check=args.check)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,9 @@ compares (``--check``), so that a document's numbers are always a script's outpu
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 BEGIN, END = "<!-- measured:begin -->", "<!-- measured:end -->"
 
 
@@ -17,3 +20,15 @@ def with_measured(doc: str, text: str, begin: str = BEGIN, end: str = END) -> st
 def is_stale(doc: str, text: str, begin: str = BEGIN, end: str = END) -> bool:
     """Whether the document's measured part differs from ``text``."""
     return with_measured(doc, text, begin, end) != doc
+
+
+def write_or_check(path: Path, text: str, *, check: bool, also: str = "", begin: str = BEGIN, end: str = END) -> None:
+    """``--check``: say whether ``path``'s measured part is ``text`` and exit 1 when it is stale; otherwise
+    write it (``also`` names what else the script wrote, for the message)."""
+    doc = path.read_text(encoding="utf-8")
+    if check:
+        stale = is_stale(doc, text, begin, end)
+        print(f"{path}: the measured part is {'stale' if stale else 'up to date'}")
+        sys.exit(1 if stale else 0)
+    path.write_text(with_measured(doc, text, begin, end), encoding="utf-8")
+    print(f"wrote the measured part of {path}{also}")

@@ -21,7 +21,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from measured_block import with_measured
+from measured_block import write_or_check
 
 from skinnerlab.batch import parse_seeds
 from skinnerlab.errors import SkinnerlabError
@@ -115,13 +115,7 @@ def main() -> None:
             sweep_plot(rows, keys, args.img / "sweep-dmts-steps.png", x=list(keys), y="steps", protocol=protocol)
     except SkinnerlabError as error:
         raise SystemExit(f"error: {error}") from None
-    doc = args.doc.read_text(encoding="utf-8")
-    if args.check:
-        stale = with_measured(doc, text) != doc
-        print(f"{args.doc}: the measured part is {'stale' if stale else 'up to date'}")
-        sys.exit(1 if stale else 0)
-    args.doc.write_text(with_measured(doc, text), encoding="utf-8")
-    print(f"wrote the measured part of {args.doc} and the plots in {args.img}")
+    write_or_check(args.doc, text, check=args.check, also=f" and the plots in {args.img}")
 
 
 if __name__ == "__main__":
