@@ -4,12 +4,21 @@
     python benchmarks/run_rate.py --subject skinnerbot     # the learner
     python benchmarks/run_rate.py --subject qlearning      # a tabular baseline (also sarsa, actor-critic)
     python benchmarks/run_rate.py --subject predictors --set "subject.predictors=[...]"
+    python benchmarks/run_rate.py --versus random          # the learner beside the random subject, interleaved
+    python benchmarks/run_rate.py --subject skinnerbot --long 5000   # µs a step along a long run (issue 14)
 
 The protocol is loaded once; each seed's whole run is timed ``--repeat`` times and its fastest time
 kept (the least disturbed by other work on a shared machine, as ``timeit`` does), and the median
 over seeds is reported, with the time of one whole run from the protocol file (loading included).
 Targets: the engine ≥ 20,000 steps/s with the trace on (random subject); the learner ≥ 5,000
 steps/s on dmts.yaml, a whole run well under a second.
+
+``--versus KIND`` times the skinnerbot and KIND seed by seed in turn (trace off), so that a busy
+machine slows both alike, and prints their ratio (issue 14's goal: the skinnerbot at least 0.3× the
+random subject). ``--long TRIALS`` runs seed 0 with the final stage's trials raised to TRIALS
+(``--set stages.delayed-match.trials=TRIALS``, 5000 is about 136,000 steps), the trace off, and
+prints the µs a step in windows of the run, and the ratio of its last 20,000 steps to steps
+5,000-25,000 (issue 14's goal: at most 1.3, a cost flat over long runs).
 """
 
 from __future__ import annotations
@@ -21,6 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from skinnerlab.engine import Engine, NullSink
 from skinnerlab.protocol import LoadedProtocol, load_protocol
 from skinnerlab.run import run_protocol
 
@@ -47,6 +57,60 @@ def whole_run(protocol: str, overrides: list[str], max_steps: int) -> tuple[floa
     return time.perf_counter() - start, result.steps
 
 
+def versus(protocol: str, overrides: list[str], other: str, seeds: int, repeat: int, max_steps: int) -> None:
+    """The skinnerbot's and ``other``'s steps/s, seed by seed in turn (trace off), and their ratio."""
+    bot = load_protocol(protocol, [*overrides, "subject={kind: skinnerbot}"])
+    rival = load_protocol(protocol, [*overrides, f"subject={{kind: {other}}}"])
+    ratios = []
+    for seed in range(seeds):
+        ours = seconds_per_step_of(bot, seed, repeat, max_steps)
+        theirs = seconds_per_step_of(rival, seed, repeat, max_steps)
+        ratios.append(theirs / ours)
+        print(f"seed {seed}: skinnerbot {1 / ours:,.0f} steps/s, {other} {1 / theirs:,.0f} steps/s")
+    print(f"skinnerbot / {other}: {statistics.median(ratios):.3f} (median of {seeds} seeds; goal >= 0.3 for random)")
+
+
+def seconds_per_step_of(loaded: LoadedProtocol, seed: int, repeat: int, max_steps: int) -> float:
+    """The fastest of ``repeat`` whole runs of one seed, trace off, in seconds per step."""
+    best = math.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = run_protocol(loaded, seed=seed, trace=False, max_steps=max_steps)
+        best = min(best, (time.perf_counter() - start) / result.steps)
+    return best
+
+
+WINDOW = 1_000
+"""Steps per timed window of a long run."""
+
+
+def long_run(protocol: str, overrides: list[str], trials: int) -> None:
+    """µs a step along one long run of seed 0 (trace off), timed in windows of ``WINDOW`` steps."""
+    loaded = load_protocol(protocol, [*overrides, f"stages.delayed-match.trials={trials}"])
+    engine = Engine(loaded.protocol, NullSink(), seed=0, max_steps=10_000_000)
+    engine.reset()
+    windows: list[float] = []
+    start = time.perf_counter()
+    while not engine.done:
+        engine.step()
+        if engine.t % WINDOW == 0:
+            now = time.perf_counter()
+            windows.append((now - start) / WINDOW)
+            start = now
+    steps = engine.t
+    for at in (1_000, 10_000, 40_000, 80_000, steps // WINDOW * WINDOW):
+        if 0 < at <= len(windows) * WINDOW:
+            print(f"steps {at - WINDOW:,}-{at:,}: {windows[at // WINDOW - 1] * 1e6:.0f} µs a step")
+    early = windows[5:25]
+    late = windows[-20:]
+    if len(windows) >= 45:
+        ratio = statistics.fmean(late) / statistics.fmean(early)
+        print(
+            f"{steps:,} steps; last 20,000: {statistics.fmean(late) * 1e6:.0f} µs a step, steps 5,000-25,000: "
+            f"{statistics.fmean(early) * 1e6:.0f} µs; ratio {ratio:.2f} (goal <= 1.3)"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--protocol", default="protocols/dmts.yaml")
@@ -55,7 +119,15 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--repeat", type=int, default=3, help="runs per seed; the fastest is kept")
     parser.add_argument("--max-steps", type=int, default=50_000)
+    parser.add_argument("--versus", metavar="KIND", help="time the skinnerbot beside this subject, in turn")
+    parser.add_argument("--long", metavar="TRIALS", type=int, help="µs a step along a run of this many final trials")
     args = parser.parse_args()
+    if args.versus:
+        versus(args.protocol, list(args.overrides), args.versus, args.seeds, args.repeat, args.max_steps)
+        return
+    if args.long:
+        long_run(args.protocol, [f"subject={{kind: {args.subject}}}", *args.overrides], args.long)
+        return
     overrides = list(args.overrides)
     if args.subject != "protocol":
         overrides.insert(0, f"subject={{kind: {args.subject}}}")
