@@ -38,7 +38,7 @@ from measured_block import is_stale, with_measured
 
 from skinnerlab.batch import parse_seeds
 from skinnerlab.engine import Engine, ListSink
-from skinnerlab.parameters import PAPER_PRESET, SkinnerbotParameters
+from skinnerlab.parameters import PAPER_PRESET, SkinnerbotParameters, dotted, value_at
 from skinnerlab.protocol import load_protocol
 from skinnerlab.records import PredictorRecord, TrialRecord
 from skinnerlab.trace.tables import LAST_TRIALS
@@ -90,17 +90,6 @@ def scored_figures(outcomes: Sequence[str | None]) -> tuple[float, float, int | 
     return ratio(outcomes[-LAST_TRIALS:]), ratio(outcomes), to_pass
 
 
-def flat(mapping: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Nested keys as dotted paths: ``{'deletion': {'cooldown': 0}}`` -> ``{'deletion.cooldown': 0}``."""
-    out: dict[str, Any] = {}
-    for key, value in mapping.items():
-        if isinstance(value, dict):
-            out.update(flat(value, f"{prefix}{key}."))
-        else:
-            out[f"{prefix}{key}"] = value
-    return out
-
-
 def yaml_value(value: object) -> str:
     """A value as ``--set`` parses it (a YAML value): strings bare, the rest as JSON (null, false, 2)."""
     return value if isinstance(value, str) else json.dumps(value)
@@ -122,20 +111,13 @@ ALTERNATIVES: dict[str, Any] = {
 }
 
 
-def default_value(key: str) -> Any:
-    """The default skinnerbot's value of a dotted parameter key."""
-    node: Any = SkinnerbotParameters()
-    for part in key.split("."):
-        node = getattr(node, part)
-    return node
-
-
 def paper_variants() -> list[Variant]:
     """``default``; for each reading of ``PAPER_PRESET``, the default with that one reading flipped (to the
     paper's if the default departs from it, else to skinnerlab's alternative); and ``preset=paper``."""
     flipped = []
-    for key, value in flat(PAPER_PRESET).items():
-        other = ALTERNATIVES[key] if default_value(key) == value else value
+    default = SkinnerbotParameters()
+    for key, value in dotted(PAPER_PRESET).items():
+        other = ALTERNATIVES[key] if value_at(default, key) == value else value
         flipped.append(Variant(f"{key}={yaml_value(other)}", (f"subject.{key}={yaml_value(other)}",)))
     return [Variant("default", ()), *flipped, Variant("preset=paper", ("subject.preset=paper",))]
 

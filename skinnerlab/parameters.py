@@ -27,6 +27,8 @@ __all__ = [
     "ScriptParameters",
     "SkinnerbotParameters",
     "SubjectParameters",
+    "dotted",
+    "value_at",
 ]
 
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
@@ -127,6 +129,27 @@ PAPER_PRESET: dict[str, Any] = {
     "deletion": {"cooldown": 0, "subset_keeps_instrumental": False},
     "nonstationarity": {"max_resets": None},
 }
+
+
+def dotted(mapping: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested keys as the dotted paths ``--set`` takes: ``{'deletion': {'cooldown': 0}}`` -> ``{'deletion.cooldown':
+    0}`` (``dotted(PAPER_PRESET)`` lists the preset's readings one by one)."""
+    out: dict[str, Any] = {}
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            out.update(dotted(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def value_at(parameters: BaseModel, key: str) -> Any:
+    """The value of a dotted key in a subject's parameters: ``value_at(p, 'deletion.cooldown')``, and a
+    mapping's entry too (``'persistence.PRESS'``)."""
+    node: Any = parameters
+    for part in key.split("."):
+        node = node[part] if isinstance(node, dict) else getattr(node, part)
+    return node
 
 
 def _fill(given: dict[str, Any], preset: dict[str, Any]) -> dict[str, Any]:

@@ -3,38 +3,27 @@ synthetic figures, and one real run of a variant measures what it says."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
+import departures
 import pytest
 from measured_block import is_stale, with_measured
 
-from skinnerlab.parameters import PAPER_PRESET
+from skinnerlab.parameters import PAPER_PRESET, SkinnerbotParameters, dotted, value_at
 from skinnerlab.protocol import load_protocol
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _load() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("departures", ROOT / "benchmarks" / "departures.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["departures"] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-departures = _load()
+DEFAULT = SkinnerbotParameters()
 
 
 def test_a_variant_per_reading_of_the_preset_beside_the_default_and_the_whole_preset() -> None:
     names = [v.name for v in departures.paper_variants()]
     assert names[0] == "default" and names[-1] == "preset=paper"
     assert [v.name for v in departures.variants()] == names + [v.name for v in departures.sensitivity_variants()]
-    assert [n.partition("=")[0] for n in names[1:-1]] == list(departures.flat(PAPER_PRESET))
+    assert [n.partition("=")[0] for n in names[1:-1]] == list(dotted(PAPER_PRESET))
     assert "picks_on_tie=2" in names  # a departure of the default: flipped to the paper's
     assert "nonstationarity.max_resets=1" in names  # the paper's reading: flipped to the alternative
 
@@ -45,22 +34,20 @@ def test_each_variant_flips_only_its_own_reading(variant: Any) -> None:
     away from the default, to the paper's or to skinnerlab's alternative, and leave the others as they are;
     ``preset=paper`` gives every paper reading."""
     subject = load_protocol(ROOT / "protocols" / "dmts.yaml", variant.overrides).protocol.subject
-    for key, value in departures.flat(PAPER_PRESET).items():
-        node = subject
-        for part in key.split("."):
-            node = getattr(node, part)
+    for key, value in dotted(PAPER_PRESET).items():
+        node = value_at(subject, key)
         name = variant.name
         if name == "preset=paper":
             assert node == value, (name, key)
         elif name.partition("=")[0] == key:
-            assert node != departures.default_value(key), (name, key)
+            assert node != value_at(DEFAULT, key), (name, key)
             assert node in (value, departures.ALTERNATIVES[key]), (name, key)
         else:
-            assert node == departures.default_value(key), (name, key)
+            assert node == value_at(DEFAULT, key), (name, key)
 
 
 def test_every_reading_of_the_preset_has_an_alternative_that_differs_from_it() -> None:
-    paper = departures.flat(PAPER_PRESET)
+    paper = dotted(PAPER_PRESET)
     assert set(departures.ALTERNATIVES) == set(paper)
     assert all(departures.ALTERNATIVES[key] != value for key, value in paper.items())
 
@@ -133,10 +120,7 @@ def test_the_sensitivity_variants_move_one_number_each() -> None:
             assert stages and all(str(s.trial.inter_trial) == value for s in stages)
             assert changed.subject == default.subject
         else:
-            node: Any = changed.subject
-            for part in key.split("."):
-                node = node[part] if isinstance(node, dict) else getattr(node, part)
-            assert str(node).lower() == value
+            assert str(value_at(changed.subject, key)).lower() == value
             assert changed.stages == default.stages
             assert changed.subject != default.subject
 

@@ -3,30 +3,15 @@ table. The real runs are the script's; here each outcome is shown to turn on wha
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
+import experiments  # benchmarks/ is on the path (tests/conftest.py)
 import pytest
 
 from skinnerlab.records import PredictorRecord, Record, ReinforcerRecord, StageRecord, StepRecord, TrialRecord
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _load() -> ModuleType:
-    sys.path.insert(0, str(ROOT / "benchmarks"))  # experiments.py reuses departures.py's helpers
-    spec = importlib.util.spec_from_file_location("experiments", ROOT / "benchmarks" / "experiments.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["experiments"] = module  # dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-experiments = _load()
 
 
 def created(t: int, ident: int, text: str, reason: str = "unexpected reward") -> PredictorRecord:

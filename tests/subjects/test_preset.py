@@ -14,7 +14,7 @@ import pytest
 from typer.testing import CliRunner
 
 from skinnerlab.cli import app
-from skinnerlab.parameters import PAPER_PRESET, SkinnerbotParameters
+from skinnerlab.parameters import PAPER_PRESET, SkinnerbotParameters, dotted, value_at
 from skinnerlab.protocol import load_protocol
 from skinnerlab.trace import read_trace
 
@@ -22,25 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 DMTS = ROOT / "protocols" / "dmts.yaml"
 
 
-def _flat(mapping: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Nested keys as dotted paths: {'deletion': {'cooldown': 0}} -> {'deletion.cooldown': 0}."""
-    out: dict[str, Any] = {}
-    for key, value in mapping.items():
-        if isinstance(value, dict):
-            out.update(_flat(value, f"{prefix}{key}."))
-        else:
-            out[f"{prefix}{key}"] = value
-    return out
-
-
-def _value(parameters: SkinnerbotParameters, dotted: str) -> Any:
-    node: Any = parameters
-    for part in dotted.split("."):
-        node = getattr(node, part)
-    return node
-
-
-PAPER = _flat(PAPER_PRESET)
+PAPER = dotted(PAPER_PRESET)
 
 
 def test_the_preset_names_each_measured_reading_and_the_defaults_depart_from_three() -> None:
@@ -56,14 +38,14 @@ def test_the_preset_names_each_measured_reading_and_the_defaults_depart_from_thr
         "deletion.subset_keeps_instrumental",
         "nonstationarity.max_resets",
     }
-    departing = {key for key, paper in PAPER.items() if _value(default, key) != paper}
+    departing = {key for key, paper in PAPER.items() if value_at(default, key) != paper}
     assert departing == {"picks_on_tie", "grow_on"}
 
 
 def test_preset_paper_sets_every_literal_reading() -> None:
     paper = SkinnerbotParameters(preset="paper")
     for key, value in PAPER.items():
-        assert _value(paper, key) == value, key
+        assert value_at(paper, key) == value, key
     # what the preset does not name keeps the default
     default = SkinnerbotParameters()
     untouched = {k: v for k, v in paper.model_dump().items() if k not in {"preset", *PAPER_PRESET}}
@@ -89,11 +71,11 @@ def test_the_default_preset_is_the_defaults() -> None:
 )
 def test_explicit_keys_win_over_the_preset(given: dict[str, Any], key: str, expected: object) -> None:
     parameters = SkinnerbotParameters.model_validate({"kind": "skinnerbot", "preset": "paper", **given})
-    assert _value(parameters, key) == expected
+    assert value_at(parameters, key) == expected
     # the rest of the preset still applies, nested siblings included
     for other, value in PAPER.items():
         if other != key:
-            assert _value(parameters, other) == value, other
+            assert value_at(parameters, other) == value, other
 
 
 def test_a_nested_model_given_whole_is_kept_whole() -> None:
@@ -164,5 +146,5 @@ def test_the_departures_table_of_model_md_matches_the_parameters() -> None:
     assert set(found) == set(PAPER)
     default = SkinnerbotParameters()
     for key, (default_cell, paper_cell) in found.items():
-        assert default_cell.split()[0].strip("`") == _word(_value(default, key)), key
+        assert default_cell.split()[0].strip("`") == _word(value_at(default, key)), key
         assert paper_cell.split()[0].strip("`") == _word(PAPER[key]), key
