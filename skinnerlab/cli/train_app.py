@@ -213,7 +213,7 @@ class TrainerApp(App[None]):
                 f"{progress.steps}{cap} steps, {progress.reinforcers} reinforcers"
             )
             if stage.trial is not None:
-                outcomes = progress.outcomes
+                outcomes = progress.scored  # as the stage record counts them: correction trials apart
                 phase = engine.trainer.phase_name or "between trials"
                 second += (
                     f"; trial {engine.trainer.upcoming_trial} ({phase}): {outcomes.count('correct')} correct, "

@@ -38,9 +38,8 @@ class _StageProgress:
     start: int
     drawer: VariableDrawer | None
     tally: ResponseTally
-    outcomes: list[str | None] = field(default_factory=list)  # every trial's, in order
-    scored: list[str | None] = field(default_factory=list)  # the scored trials' (not correction trials, §4.1)
-    last_scored: bool = False  # whether the trial that ended last was scored (criterion and regress judge it)
+    trials: int = 0  # the trials ended in the stage, correction trials included
+    scored: list[str | None] = field(default_factory=list)  # the scored trials' outcomes (not correction trials, §4.1)
     choices: deque[str] = field(default_factory=deque)
     steps: int = 0
     reinforcers: int = 0
@@ -153,8 +152,9 @@ class Trainer:
             progress.tally.step(t, situation.action, received)
         if self.trial is not None:
             if self.trial.step(situation, assignments):
-                records.append(self._end_trial(t))
-                if self._stage_over_after_trial(t, situation, assignments, records):
+                ended = self._end_trial(t)
+                records.append(ended)
+                if self._stage_over_after_trial(t, situation, assignments, records, judged=not ended.correction):
                     return self._filtered(records, assignments)
         else:  # between trials; the interval also runs on through a stage without trials
             then = progress.between.judge(situation, assignments) if progress.between is not None else None
@@ -241,7 +241,7 @@ class Trainer:
             bindings,
             correction,
             self.trial_number,
-            len(progress.outcomes) + 1,
+            progress.trials + 1,
             start,
             self.rng,
             machines=progress.machines,
@@ -272,9 +272,8 @@ class Trainer:
     def _end_trial(self, t: int) -> TrialRecord:
         trial, progress = self.trial, self.progress
         assert trial is not None and progress is not None
-        progress.outcomes.append(trial.outcome)
-        progress.last_scored = not trial.correction  # a correction trial offers only the correct choice (§4.1)
-        if progress.last_scored:
+        progress.trials += 1
+        if not trial.correction:  # a correction trial offers only the correct choice (§4.1): it is not scored
             progress.scored.append(trial.outcome)
         policy = progress.stage.correction
         if policy is not None and trial.choice is not None:
@@ -300,21 +299,21 @@ class Trainer:
     # -- stages ---------------------------------------------------------------------------------
 
     def _stage_over_after_trial(
-        self, t: int, situation: Situation, assignments: list[tuple[str, str]], records: list[Record]
+        self, t: int, situation: Situation, assignments: list[tuple[str, str]], records: list[Record], *, judged: bool
     ) -> bool:
-        """After a trial: end the stage (count, criterion) or go back (regress); else maybe start the next."""
+        """After a trial: end the stage (count, criterion) or go back (regress); else maybe start the next.
+        A trial not ``judged`` (a correction trial) changes neither the criterion nor regress."""
         progress = self.progress
         assert progress is not None
         stage, scored = progress.stage, progress.scored
         reason: StageEnd | None = None
-        judged = progress.last_scored  # a correction trial changes neither criterion nor regress
         if judged and progress.criterion is not None and progress.criterion.after_trial(scored):
             reason = "criterion"
         if reason is None and judged and stage.regress is not None and len(scored) >= stage.regress.window:
             recent = accuracy(scored[-stage.regress.window :])
             if recent is not None and recent < stage.regress.accuracy_below:
                 reason = "regress"
-        if reason is None and stage.trials is not None and len(progress.outcomes) >= stage.trials:
+        if reason is None and stage.trials is not None and progress.trials >= stage.trials:
             reason = "trials"
         if reason is not None:
             records.extend(self._end_stage(t, reason, situation, assignments))
@@ -377,7 +376,7 @@ class Trainer:
         progress = self.progress
         assert progress is not None
         scored = progress.scored
-        trials = len(progress.outcomes)
+        trials = progress.trials
         return StageRecord.model_construct(
             t=t,
             stage=progress.stage.name,
