@@ -112,12 +112,6 @@ class TrialRecord(Record):
     )
     variables: dict[str, str] = Field(default_factory=dict)
 
-    @property
-    def scored(self) -> bool:
-        """Whether the trial counts towards accuracy: every trial but a correction trial, which offers only the
-        correct choice (§4.1) and so cannot be incorrect."""
-        return not self.correction
-
 
 class StageRecord(Record):
     """A stage that ended at step ``t``, with its figures."""
