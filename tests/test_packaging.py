@@ -16,7 +16,7 @@ REPO = Path(__file__).resolve().parents[1]
 # What a build must not see or write back: VCS data, caches and earlier build output.
 NOT_SOURCES = shutil.ignore_patterns(
     ".git", "build", "dist", "*.egg-info", ".venv", "__pycache__", ".hypothesis", ".pytest_cache",
-    ".ruff_cache", "runs",
+    ".ruff_cache", "runs", "*.so", "*.pyd",
 )  # fmt: skip
 
 PROGRAM = """
@@ -56,6 +56,14 @@ def test_wheel_contains_the_grammar(wheel: Path) -> None:
     assert "skinnerlab/language/grammar.py" in names
     # The top-level grammars/ directory must not land outside the package.
     assert not any(name.startswith("grammars/") for name in names)
+
+
+@pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler here")
+def test_wheel_carries_the_compiled_tables_where_a_compiler_is(wheel: Path) -> None:
+    """setup.py's optional extension: built wherever the machine can, skipped (Python twins) elsewhere."""
+    with zipfile.ZipFile(wheel) as archive:
+        names = archive.namelist()
+    assert any(name.startswith("skinnerlab/subjects/skinnerbot/_tables.") for name in names), names
 
 
 def test_installed_wheel_finds_its_grammar(wheel: Path, tmp_path: Path) -> None:

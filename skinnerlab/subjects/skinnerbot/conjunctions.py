@@ -3,7 +3,8 @@
 One registry for every reinforcer: each step the terms that held at the previous step are found
 in working memory, and every kept conjunction all of whose terms are among them is *satisfied*
 and counted once. Conjunctions are indexed by one of their terms, so a step only tests the
-conjunctions whose key term held (the hot path; docs/model.md, "Speed"). A reinforcer's own table reads
+conjunctions whose key term held (the hot path, compiled where it can be: :mod:`.tables`;
+docs/model.md, "Speed"). A reinforcer's own table reads
 these global counts from the step it was acquired or last reset (see :mod:`.reinforcer`).
 """
 
@@ -14,6 +15,7 @@ from collections.abc import Iterable
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import TemporalTag, Term
+from skinnerlab.subjects.skinnerbot.tables import count_larger
 
 __all__ = ["NULL", "ConjunctionRegistry", "term_order"]
 
@@ -36,6 +38,7 @@ class ConjunctionRegistry:
         self.satisfied_count: Counter[Conjunction] = Counter({NULL: 0})
         self._single: dict[Term, Conjunction] = {}
         self._index: dict[Term, list[Conjunction]] = {}
+        self._rests: dict[Term, list[tuple[Term, ...]]] = {}  # each bucket entry's other terms, in step
         self._size: dict[Term, int] = {}
         self._by_terms: dict[frozenset[Term], Conjunction] = {}
         self._joined: dict[Conjunction, dict[Term, Conjunction]] = {}  # conjunction → term → joined
@@ -89,6 +92,7 @@ class ConjunctionRegistry:
             key=lambda term: (counts.get(self.single(term), 0), self._size.get(term, 0), str(term)),
         )
         self._index.setdefault(key, []).append(conjunction)
+        self._rests.setdefault(key, []).append(tuple(term for term in conjunction.terms if term is not key))
         self._size[key] = self._size.get(key, 0) + 1
         return True
 
@@ -100,17 +104,10 @@ class ConjunctionRegistry:
         """
         counts = self.satisfied_count
         counts[NULL] += 1
-        known, single, index = self._single, self.single, self._index
+        known, single = self._single, self.single
         singles = [known.get(term) or single(term) for term in terms]
-        larger: list[Conjunction] = []
-        holds = terms.issuperset  # the subset tests run in C, a bucket at a time
-        for term in terms:
-            bucket = index.get(term)
-            if bucket:
-                larger += filter(holds, bucket)
         counts.update(singles)  # counted in C
-        counts.update(larger)
-        return singles, larger
+        return singles, count_larger(terms, self._index, self._rests, counts)
 
     def __len__(self) -> int:
         return len(self.satisfied_count)

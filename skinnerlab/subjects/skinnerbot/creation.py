@@ -13,8 +13,8 @@ import random
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
-from skinnerlab.subjects.skinnerbot.merit import merit
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
+from skinnerlab.subjects.skinnerbot.tables import merits
 
 __all__ = ["chosen"]
 
@@ -34,19 +34,19 @@ def chosen(
     the satisfied conjunctions of its table."""
     taken = {p.conjunction for p in state.predictors}
     deleted = state.deleted if cooldown else {}
-    counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
-    scored = []
-    for c in table:
-        if c is NULL or c in taken or (c in deleted and t - deleted[c] < cooldown):
-            continue  # a predictor already, or displaced too recently to be proposed again
-        r = rewarded.get(c, 0)  # merit is 0 for a conjunction never rewarded
-        scored.append((merit(r, counts[c] - baseline.get(c, 0)) if r else 0.0, c))
-    if not scored:
+    candidates = [
+        c
+        for c in table
+        # a predictor already, or displaced too recently to be proposed again
+        if not (c is NULL or c in taken or (c in deleted and t - deleted[c] < cooldown))
+    ]
+    if not candidates:
         return []
-    top = max(score for score, _ in scored)
+    scores = merits(candidates, registry.satisfied_count, state.baseline, state.rewarded)
+    top = max(scores)
     if min_merit and top < min_merit:
         return []  # no candidate good enough (creation_min_merit; §2.6 has no floor)
-    tied = [c for score, c in scored if score >= top - 1e-12]
+    tied = [c for score, c in zip(scores, candidates, strict=True) if score >= top - 1e-12]
     fewest = min(len(c) for c in tied)
     tied = sorted((c for c in tied if len(c) == fewest), key=str)
     return rng.sample(tied, min(picks, len(tied)))

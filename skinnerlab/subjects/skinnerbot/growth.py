@@ -10,12 +10,13 @@ creation does (``grow_on``).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from itertools import chain
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.parameters import SkinnerbotParameters
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
+from skinnerlab.subjects.skinnerbot.tables import best, table_sums
 
 __all__ = ["grow"]
 
@@ -29,20 +30,15 @@ def grow(
     singles_table = list(filter(state.excluded.isdisjoint, registry.singles()))
     # The population statistics of rates and reward counts: over the single terms alone (the
     # best predicates) and over the whole table (the best conjunctions).
-    sums = _sums(singles_table, counts, baseline, rewarded)
-    whole = [a + b for a, b in zip(sums, _sums([NULL, *state.larger], counts, baseline, rewarded), strict=True)]
+    sums = table_sums(singles_table, counts, baseline, rewarded)
+    larger_sums = table_sums(chain((NULL,), state.larger), counts, baseline, rewarded)
+    whole = [a + b for a, b in zip(sums, larger_sums, strict=True)]
     size = len(singles_table) + 1 + len(state.larger)
-    rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
-
-    def is_best(c: Conjunction, bars: tuple[float, float]) -> bool:
-        n = counts[c] - baseline.get(c, 0)
-        r = rewarded.get(c, 0)
-        return (r / n if n > 0 else 0.0) >= bars[0] or r >= bars[1]
-
-    held = [c for c in table if is_best(c, (rate_bar, reward_bar))]
+    held = best(table, *_bars(whole, size, parameters.best_sd), counts, baseline, rewarded)
     if parameters.best_pools in ("separate", "predicates") and singles_table:
         single_bars = _bars(sums, len(singles_table), parameters.best_sd)
-        singles = [c.terms[0] for c in table if len(c) == 1 and is_best(c, single_bars)]
+        one_term = [c for c in table if len(c) == 1]
+        singles = [c.terms[0] for c in best(one_term, *single_bars, counts, baseline, rewarded)]
         if parameters.best_pools == "predicates":
             # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
             chosen = {term.predicate for term in singles}
@@ -56,27 +52,6 @@ def grow(
         for larger in extensions(conjunction, singles):
             if larger not in own:
                 state.add_larger(registry, larger)
-
-
-def _sums(
-    conjunctions: Iterable[Conjunction],
-    counts: Mapping[Conjunction, int],
-    baseline: Mapping[Conjunction, int],
-    rewarded: Mapping[Conjunction, int],
-) -> list[float]:
-    """Sums of reward rate, its square, reward count and its square over ``conjunctions``."""
-    rates = squares = 0.0
-    total = total_squares = 0
-    since, reward_count = baseline.get, rewarded.get
-    for c in conjunctions:
-        r = reward_count(c, 0)
-        if r:  # a conjunction never rewarded adds nothing; one rewarded has been satisfied (n >= r > 0)
-            rate = r / (counts[c] - since(c, 0))
-            rates += rate
-            squares += rate * rate
-            total += r
-            total_squares += r * r
-    return [rates, squares, float(total), float(total_squares)]
 
 
 def _bars(sums: list[float], size: int, sds: float) -> tuple[float, float]:

@@ -28,6 +28,7 @@ from skinnerlab.subjects.skinnerbot.deletion import RULE_1, RULE_2, DeletionRule
 from skinnerlab.subjects.skinnerbot.growth import grow
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
+from skinnerlab.subjects.skinnerbot.tables import count_members
 from skinnerlab.subjects.subject import SubjectContext
 
 __all__ = ["NOT_REINFORCED", "Skinnerbot"]
@@ -74,7 +75,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
             rewarded, excluded, own = state.rewarded, state.excluded, state.larger
             rewarded[NULL] += 1
             rewarded.update(filter(excluded.isdisjoint, singles))  # counted in C
-            rewarded.update(filter(own.__contains__, larger))
+            count_members(rewarded, larger, own)
 
     # -- after a false alarm: deletion rule 1, the nonstationarity detector (§2.6, §2.1.2) --------
 

@@ -1,0 +1,365 @@
+/*
+ * The compiled core of the learner's table passes (skinnerlab.subjects.skinnerbot.tables).
+ *
+ * Each function does what its Python twin in tables.py does, with the same operations in the same
+ * order: the same conjunctions found in the same order, the same integer counts, and the same
+ * IEEE double operations (one division, one product, sums left to right), so that a run is bit
+ * for bit the same with or without this module (docs/model.md, "Speed"). Compiled with
+ * -ffp-contract=off so that no compiler fuses a product and a sum.
+ *
+ * Counts are Python ints held in dicts (Counters), incremented exactly whatever their size; where a
+ * count is read into C arithmetic, one beyond 2**31 (or a sum beyond 2**53) raises OverflowError
+ * before anything is changed, and tables.py then uses the Python.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+
+#define LIMIT (1LL << 31)
+#define EXACT (1LL << 53)
+
+/* The int at mapping[key], 0 when the key is absent (a Counter's reading); -1 and an error set on failure. */
+static int value_of(PyObject *mapping, PyObject *key, long long *out)
+{
+    PyObject *found = PyDict_GetItemWithError(mapping, key); /* borrowed */
+    if (found == NULL) {
+        if (PyErr_Occurred()) {
+            return -1;
+        }
+        *out = 0;
+        return 0;
+    }
+    long long value = PyLong_AsLongLong(found);
+    if (value == -1 && PyErr_Occurred()) {
+        return -1;
+    }
+    if (value > LIMIT || value < -LIMIT) {
+        PyErr_SetString(PyExc_OverflowError, "a count beyond what the compiled tables take exactly");
+        return -1;
+    }
+    *out = value;
+    return 0;
+}
+
+/* counter[key] += 1, as Counter.update does (exact for any int). */
+static int increment(PyObject *counter, PyObject *key, PyObject *one)
+{
+    PyObject *found = PyDict_GetItemWithError(counter, key); /* borrowed */
+    if (found == NULL && PyErr_Occurred()) {
+        return -1;
+    }
+    PyObject *next = found == NULL ? Py_NewRef(one) : PyNumber_Add(found, one);
+    if (next == NULL) {
+        return -1;
+    }
+    int failed = PyDict_SetItem(counter, key, next);
+    Py_DECREF(next);
+    return failed;
+}
+
+static int check_dicts(PyObject *const *args, Py_ssize_t from, Py_ssize_t to)
+{
+    for (Py_ssize_t i = from; i < to; i++) {
+        if (!PyDict_Check(args[i])) {
+            PyErr_Format(PyExc_TypeError, "argument %zd must be a dict", i + 1);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+PyDoc_STRVAR(count_larger_doc,
+             "count_larger(terms, index, rests, counts) -> list\n\n"
+             "The conjunctions of index[term] for each term of `terms` whose other terms "
+             "(rests[term], in step) all held, in that order; each is counted once in `counts`.");
+
+static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "count_larger takes 4 arguments");
+        return NULL;
+    }
+    PyObject *terms = args[0], *index = args[1], *rests = args[2], *counts = args[3];
+    if (!PyAnySet_Check(terms)) {
+        PyErr_SetString(PyExc_TypeError, "terms must be a set");
+        return NULL;
+    }
+    if (check_dicts(args, 1, 4) < 0) {
+        return NULL;
+    }
+    PyObject *found = PyList_New(0);
+    if (found == NULL) {
+        return NULL;
+    }
+    PyObject *iterator = PyObject_GetIter(terms);
+    if (iterator == NULL) {
+        goto failed;
+    }
+    PyObject *term;
+    while ((term = PyIter_Next(iterator)) != NULL) {
+        PyObject *bucket = PyDict_GetItemWithError(index, term); /* borrowed */
+        PyObject *rest = bucket == NULL ? NULL : PyDict_GetItemWithError(rests, term);
+        if (bucket == NULL || rest == NULL) {
+            Py_DECREF(term);
+            if (PyErr_Occurred()) {
+                goto failed_iterating;
+            }
+            if (bucket != NULL) {
+                PyErr_SetString(PyExc_ValueError, "a bucket of the index has no rests");
+                goto failed_iterating;
+            }
+            continue;
+        }
+        Py_DECREF(term); /* the set holds it, and nothing here changes the set */
+        if (!PyList_Check(bucket) || !PyList_Check(rest) || PyList_GET_SIZE(bucket) != PyList_GET_SIZE(rest)) {
+            PyErr_SetString(PyExc_ValueError, "a bucket and its rests must be lists of one length");
+            goto failed_iterating;
+        }
+        Py_ssize_t size = PyList_GET_SIZE(bucket);
+        for (Py_ssize_t i = 0; i < size; i++) {
+            PyObject *others = PyList_GET_ITEM(rest, i);
+            if (!PyTuple_Check(others)) {
+                PyErr_SetString(PyExc_TypeError, "a rest must be a tuple of terms");
+                goto failed_iterating;
+            }
+            Py_ssize_t count = PyTuple_GET_SIZE(others);
+            int holds = 1;
+            for (Py_ssize_t j = 0; j < count && holds; j++) {
+                holds = PySet_Contains(terms, PyTuple_GET_ITEM(others, j));
+                if (holds < 0) {
+                    goto failed_iterating;
+                }
+            }
+            if (holds && PyList_Append(found, PyList_GET_ITEM(bucket, i)) < 0) {
+                goto failed_iterating;
+            }
+        }
+    }
+    Py_DECREF(iterator);
+    if (PyErr_Occurred()) {
+        goto failed;
+    }
+    PyObject *one = PyLong_FromLong(1);
+    if (one == NULL) {
+        goto failed;
+    }
+    Py_ssize_t size = PyList_GET_SIZE(found);
+    for (Py_ssize_t i = 0; i < size; i++) {
+        if (increment(counts, PyList_GET_ITEM(found, i), one) < 0) {
+            Py_DECREF(one);
+            goto failed;
+        }
+    }
+    Py_DECREF(one);
+    return found;
+failed_iterating:
+    Py_DECREF(iterator);
+failed:
+    Py_DECREF(found);
+    return NULL;
+}
+
+PyDoc_STRVAR(count_members_doc,
+             "count_members(counter, items, members) -> None\n\n"
+             "counter[item] += 1 for each of the list `items` that is in the set `members`, in order.");
+
+static PyObject *count_members(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 3) {
+        PyErr_SetString(PyExc_TypeError, "count_members takes 3 arguments");
+        return NULL;
+    }
+    PyObject *counter = args[0], *items = args[1], *members = args[2];
+    if (!PyDict_Check(counter) || !PyList_Check(items) || !PyAnySet_Check(members)) {
+        PyErr_SetString(PyExc_TypeError, "count_members takes a dict, a list and a set");
+        return NULL;
+    }
+    PyObject *one = PyLong_FromLong(1);
+    if (one == NULL) {
+        return NULL;
+    }
+    Py_ssize_t size = PyList_GET_SIZE(items);
+    for (Py_ssize_t i = 0; i < size; i++) {
+        PyObject *item = PyList_GET_ITEM(items, i);
+        int member = PySet_Contains(members, item);
+        if (member < 0 || (member && increment(counter, item, one) < 0)) {
+            Py_DECREF(one);
+            return NULL;
+        }
+    }
+    Py_DECREF(one);
+    Py_RETURN_NONE;
+}
+
+/* r and n - baseline of one conjunction; -1 and an error set on failure. */
+static int reward_and_samples(PyObject *c, PyObject *counts, PyObject *baseline, PyObject *rewarded, long long *r,
+                              long long *n)
+{
+    long long count, since;
+    if (value_of(rewarded, c, r) < 0 || value_of(counts, c, &count) < 0 || value_of(baseline, c, &since) < 0) {
+        return -1;
+    }
+    *n = count - since;
+    return 0;
+}
+
+PyDoc_STRVAR(table_sums_doc,
+             "table_sums(conjunctions, counts, baseline, rewarded) -> list\n\n"
+             "[sum of rates, sum of squared rates, sum of reward counts, sum of squared counts] over the "
+             "conjunctions ever rewarded, in the iterable's order; a rate is r / (counts - baseline).");
+
+static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "table_sums takes 4 arguments");
+        return NULL;
+    }
+    if (check_dicts(args, 1, 4) < 0) {
+        return NULL;
+    }
+    PyObject *counts = args[1], *baseline = args[2], *rewarded = args[3];
+    PyObject *iterator = PyObject_GetIter(args[0]);
+    if (iterator == NULL) {
+        return NULL;
+    }
+    double rates = 0.0, squares = 0.0;
+    long long total = 0, total_squares = 0;
+    PyObject *c;
+    while ((c = PyIter_Next(iterator)) != NULL) {
+        long long r, n;
+        int failed = reward_and_samples(c, counts, baseline, rewarded, &r, &n);
+        Py_DECREF(c);
+        if (failed < 0) {
+            Py_DECREF(iterator);
+            return NULL;
+        }
+        if (r == 0) {
+            continue; /* never rewarded: adds nothing */
+        }
+        if (n == 0) {
+            Py_DECREF(iterator);
+            PyErr_SetString(PyExc_ZeroDivisionError, "division by zero");
+            return NULL;
+        }
+        double rate = (double)r / (double)n;
+        rates += rate;
+        squares += rate * rate;
+        total += r;
+        total_squares += r * r;
+        if (total_squares > EXACT) {
+            Py_DECREF(iterator);
+            PyErr_SetString(PyExc_OverflowError, "a sum beyond what the compiled tables take exactly");
+            return NULL;
+        }
+    }
+    Py_DECREF(iterator);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    return Py_BuildValue("[dddd]", rates, squares, (double)total, (double)total_squares);
+}
+
+PyDoc_STRVAR(best_doc,
+             "best(conjunctions, rate_bar, reward_bar, counts, baseline, rewarded) -> list\n\n"
+             "Those of the list `conjunctions` whose reward rate (0.0 if never satisfied) reaches "
+             "rate_bar or whose reward count reaches reward_bar, in order.");
+
+static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 6) {
+        PyErr_SetString(PyExc_TypeError, "best takes 6 arguments");
+        return NULL;
+    }
+    if (!PyList_Check(args[0]) || check_dicts(args, 3, 6) < 0) {
+        if (!PyErr_Occurred()) {
+            PyErr_SetString(PyExc_TypeError, "conjunctions must be a list");
+        }
+        return NULL;
+    }
+    double rate_bar = PyFloat_AsDouble(args[1]), reward_bar = PyFloat_AsDouble(args[2]);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    PyObject *conjunctions = args[0], *counts = args[3], *baseline = args[4], *rewarded = args[5];
+    PyObject *found = PyList_New(0);
+    if (found == NULL) {
+        return NULL;
+    }
+    Py_ssize_t size = PyList_GET_SIZE(conjunctions);
+    for (Py_ssize_t i = 0; i < size; i++) {
+        PyObject *c = PyList_GET_ITEM(conjunctions, i);
+        long long r, n;
+        if (reward_and_samples(c, counts, baseline, rewarded, &r, &n) < 0) {
+            Py_DECREF(found);
+            return NULL;
+        }
+        double rate = n > 0 ? (double)r / (double)n : 0.0;
+        if ((rate >= rate_bar || (double)r >= reward_bar) && PyList_Append(found, c) < 0) {
+            Py_DECREF(found);
+            return NULL;
+        }
+    }
+    return found;
+}
+
+PyDoc_STRVAR(merits_doc,
+             "merits(conjunctions, counts, baseline, rewarded) -> list\n\n"
+             "The merit M(r, n) = r/n * max(0.2, 1 - 1.175/n) of each of the list `conjunctions`, "
+             "0.0 for one never rewarded (merit.merit, Figure 2).");
+
+static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 4) {
+        PyErr_SetString(PyExc_TypeError, "merits takes 4 arguments");
+        return NULL;
+    }
+    if (!PyList_Check(args[0]) || check_dicts(args, 1, 4) < 0) {
+        if (!PyErr_Occurred()) {
+            PyErr_SetString(PyExc_TypeError, "conjunctions must be a list");
+        }
+        return NULL;
+    }
+    PyObject *conjunctions = args[0], *counts = args[1], *baseline = args[2], *rewarded = args[3];
+    Py_ssize_t size = PyList_GET_SIZE(conjunctions);
+    PyObject *scores = PyList_New(size);
+    if (scores == NULL) {
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < size; i++) {
+        long long r, n;
+        if (reward_and_samples(PyList_GET_ITEM(conjunctions, i), counts, baseline, rewarded, &r, &n) < 0) {
+            Py_DECREF(scores);
+            return NULL;
+        }
+        double score = 0.0;
+        if (r != 0 && n > 0) {
+            double confidence = 1.0 - 1.175 / (double)n;
+            score = ((double)r / (double)n) * (confidence > 0.2 ? confidence : 0.2);
+        }
+        PyObject *value = PyFloat_FromDouble(score);
+        if (value == NULL) {
+            Py_DECREF(scores);
+            return NULL;
+        }
+        PyList_SET_ITEM(scores, i, value);
+    }
+    return scores;
+}
+
+static PyMethodDef methods[] = {
+    {"count_larger", (PyCFunction)(void (*)(void))count_larger, METH_FASTCALL, count_larger_doc},
+    {"count_members", (PyCFunction)(void (*)(void))count_members, METH_FASTCALL, count_members_doc},
+    {"table_sums", (PyCFunction)(void (*)(void))table_sums, METH_FASTCALL, table_sums_doc},
+    {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},
+    {"merits", (PyCFunction)(void (*)(void))merits, METH_FASTCALL, merits_doc},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT,
+    "skinnerlab.subjects.skinnerbot._tables",
+    "The compiled core of the learner's table passes (see tables.py).",
+    -1,
+    methods,
+};
+
+PyMODINIT_FUNC PyInit__tables(void) { return PyModule_Create(&module); }
