@@ -71,8 +71,9 @@ def test_counting_a_step_is_the_same(groups: list[set[Term]], steps: list[set[Te
     registry = _registry(groups)
     python_counts, compiled_counts = Counter(registry.satisfied_count), Counter(registry.satisfied_count)
     for terms in steps:
-        expected = tables.PYTHON["count_larger"](terms, registry._index, registry._rests, python_counts)
-        found = COMPILED.count_larger(terms, registry._index, registry._rests, compiled_counts)
+        parts = (registry._index, registry._rests, registry._term_ids)
+        expected = tables.PYTHON["count_larger"](terms, *parts, python_counts)
+        found = COMPILED.count_larger(terms, *parts, compiled_counts)
         assert found == expected
         assert [id(c) for c in found] == [id(c) for c in expected]  # the same objects, in the same order
         assert list(compiled_counts.items()) == list(python_counts.items())
@@ -144,13 +145,15 @@ def test_counts_too_large_for_the_compiled_arithmetic_fall_back_to_python() -> N
 def test_wrong_arguments_are_type_errors_not_crashes() -> None:
     assert COMPILED is not None
     with pytest.raises(TypeError):
-        COMPILED.count_larger([], {}, {}, Counter())
+        COMPILED.count_larger([], {}, {}, {}, Counter())
     with pytest.raises(TypeError):
         COMPILED.table_sums([], [], {}, {})
     with pytest.raises(TypeError):
         COMPILED.best((), 0.0, 0.0, {}, {}, {})
     with pytest.raises(ValueError, match="one length"):
-        COMPILED.count_larger({TERMS[0]}, {TERMS[0]: [NULL]}, {TERMS[0]: []}, Counter())
+        COMPILED.count_larger({TERMS[0]}, {TERMS[0]: [NULL]}, {TERMS[0]: []}, {}, Counter())
+    with pytest.raises(TypeError, match="uint32"):
+        COMPILED.count_larger({TERMS[0]}, {TERMS[0]: [NULL]}, {TERMS[0]: [b"abc"]}, {}, Counter())
     with pytest.raises(ZeroDivisionError):
         COMPILED.table_sums([NULL], Counter(), Counter(), Counter({NULL: 1}))
 

@@ -13,6 +13,8 @@
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <stdint.h>
+#include <string.h>
 
 #define LIMIT (1LL << 31)
 #define EXACT (1LL << 53)
@@ -68,76 +70,113 @@ static int check_dicts(PyObject *const *args, Py_ssize_t from, Py_ssize_t to)
 }
 
 PyDoc_STRVAR(count_larger_doc,
-             "count_larger(terms, index, rests, counts) -> list\n\n"
-             "The conjunctions of index[term] for each term of `terms` whose other terms "
-             "(rests[term], in step) all held, in that order; each is counted once in `counts`.");
+             "count_larger(terms, index, rests, term_ids, counts) -> list\n\n"
+             "The conjunctions of index[term] for each term of `terms` whose other terms all held, in "
+             "that order; each is counted once in `counts`. rests[term] holds, in step with index[term], "
+             "each conjunction's other terms as their numbers in `term_ids` (uint32, native order).");
+
+/* Whether every term numbered in `rest` (uint32s) is marked in `held` (words of bits). */
+static int all_held(const char *rest, Py_ssize_t length, const uint64_t *held, size_t words)
+{
+    for (Py_ssize_t at = 0; at + 4 <= length; at += 4) {
+        uint32_t id;
+        memcpy(&id, rest + at, 4);
+        if ((size_t)(id >> 6) >= words || !((held[id >> 6] >> (id & 63)) & 1)) {
+            return 0;
+        }
+    }
+    return 1;
+}
 
 static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 4) {
-        PyErr_SetString(PyExc_TypeError, "count_larger takes 4 arguments");
+    if (nargs != 5) {
+        PyErr_SetString(PyExc_TypeError, "count_larger takes 5 arguments");
         return NULL;
     }
-    PyObject *terms = args[0], *index = args[1], *rests = args[2], *counts = args[3];
+    PyObject *terms = args[0], *index = args[1], *rests = args[2], *term_ids = args[3], *counts = args[4];
     if (!PyAnySet_Check(terms)) {
         PyErr_SetString(PyExc_TypeError, "terms must be a set");
         return NULL;
     }
-    if (check_dicts(args, 1, 4) < 0) {
+    if (check_dicts(args, 1, 5) < 0) {
         return NULL;
     }
-    PyObject *found = PyList_New(0);
-    if (found == NULL) {
-        return NULL;
+    /* the terms that held, as bits by their numbers */
+    size_t words = (size_t)PyDict_GET_SIZE(term_ids) / 64 + 1;
+    uint64_t on_stack[32];
+    uint64_t *held = words <= 32 ? on_stack : PyMem_Calloc(words, sizeof(uint64_t));
+    if (held == NULL) {
+        return PyErr_NoMemory();
     }
+    memset(held, 0, words * sizeof(uint64_t));
+    PyObject *found = NULL, *term;
     PyObject *iterator = PyObject_GetIter(terms);
     if (iterator == NULL) {
         goto failed;
     }
-    PyObject *term;
+    while ((term = PyIter_Next(iterator)) != NULL) {
+        PyObject *number = PyDict_GetItemWithError(term_ids, term); /* borrowed */
+        Py_DECREF(term);
+        if (number == NULL) {
+            if (PyErr_Occurred()) {
+                goto failed;
+            }
+            continue; /* in no conjunction's rest */
+        }
+        Py_ssize_t id = PyLong_AsSsize_t(number);
+        if (id < 0 || (size_t)(id >> 6) >= words) {
+            if (!PyErr_Occurred()) {
+                PyErr_SetString(PyExc_ValueError, "a term's number is out of range");
+            }
+            goto failed;
+        }
+        held[id >> 6] |= (uint64_t)1 << (id & 63);
+    }
+    if (PyErr_Occurred()) {
+        goto failed;
+    }
+    Py_DECREF(iterator);
+    found = PyList_New(0);
+    iterator = found == NULL ? NULL : PyObject_GetIter(terms);
+    if (iterator == NULL) {
+        goto failed;
+    }
     while ((term = PyIter_Next(iterator)) != NULL) {
         PyObject *bucket = PyDict_GetItemWithError(index, term); /* borrowed */
         PyObject *rest = bucket == NULL ? NULL : PyDict_GetItemWithError(rests, term);
+        Py_DECREF(term); /* the set holds it, and nothing here changes the set */
         if (bucket == NULL || rest == NULL) {
-            Py_DECREF(term);
             if (PyErr_Occurred()) {
-                goto failed_iterating;
+                goto failed;
             }
             if (bucket != NULL) {
                 PyErr_SetString(PyExc_ValueError, "a bucket of the index has no rests");
-                goto failed_iterating;
+                goto failed;
             }
             continue;
         }
-        Py_DECREF(term); /* the set holds it, and nothing here changes the set */
         if (!PyList_Check(bucket) || !PyList_Check(rest) || PyList_GET_SIZE(bucket) != PyList_GET_SIZE(rest)) {
             PyErr_SetString(PyExc_ValueError, "a bucket and its rests must be lists of one length");
-            goto failed_iterating;
+            goto failed;
         }
         Py_ssize_t size = PyList_GET_SIZE(bucket);
         for (Py_ssize_t i = 0; i < size; i++) {
             PyObject *others = PyList_GET_ITEM(rest, i);
-            if (!PyTuple_Check(others)) {
-                PyErr_SetString(PyExc_TypeError, "a rest must be a tuple of terms");
-                goto failed_iterating;
+            if (!PyBytes_Check(others) || PyBytes_GET_SIZE(others) % 4 != 0) {
+                PyErr_SetString(PyExc_TypeError, "a rest must be bytes of uint32 term numbers");
+                goto failed;
             }
-            Py_ssize_t count = PyTuple_GET_SIZE(others);
-            int holds = 1;
-            for (Py_ssize_t j = 0; j < count && holds; j++) {
-                holds = PySet_Contains(terms, PyTuple_GET_ITEM(others, j));
-                if (holds < 0) {
-                    goto failed_iterating;
-                }
-            }
-            if (holds && PyList_Append(found, PyList_GET_ITEM(bucket, i)) < 0) {
-                goto failed_iterating;
+            if (all_held(PyBytes_AS_STRING(others), PyBytes_GET_SIZE(others), held, words) &&
+                PyList_Append(found, PyList_GET_ITEM(bucket, i)) < 0) {
+                goto failed;
             }
         }
     }
-    Py_DECREF(iterator);
     if (PyErr_Occurred()) {
         goto failed;
     }
+    Py_CLEAR(iterator);
     PyObject *one = PyLong_FromLong(1);
     if (one == NULL) {
         goto failed;
@@ -150,11 +189,16 @@ static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_
         }
     }
     Py_DECREF(one);
+    if (held != on_stack) {
+        PyMem_Free(held);
+    }
     return found;
-failed_iterating:
-    Py_DECREF(iterator);
 failed:
-    Py_DECREF(found);
+    Py_XDECREF(iterator);
+    Py_XDECREF(found);
+    if (held != on_stack) {
+        PyMem_Free(held);
+    }
     return NULL;
 }
 

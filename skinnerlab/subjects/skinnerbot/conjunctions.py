@@ -10,6 +10,7 @@ these global counts from the step it was acquired or last reset (see :mod:`.rein
 
 from __future__ import annotations
 
+from array import array
 from collections import Counter
 from collections.abc import Iterable
 
@@ -22,6 +23,9 @@ __all__ = ["NULL", "ConjunctionRegistry", "term_order"]
 #: The null conjunction: satisfied at every step; its reward rate is the reinforcer's base rate.
 NULL = Conjunction(())
 
+
+#: The array type code of an unsigned 32-bit int here (the compiled count reads rests as uint32s).
+_UINT32 = next(code for code in "IL" if array(code).itemsize == 4)
 
 _TAG_RANK = {TemporalTag.PAST: 0, TemporalTag.PREV: 1, TemporalTag.NOW: 2, TemporalTag.FUT: 3}
 
@@ -38,7 +42,9 @@ class ConjunctionRegistry:
         self.satisfied_count: Counter[Conjunction] = Counter({NULL: 0})
         self._single: dict[Term, Conjunction] = {}
         self._index: dict[Term, list[Conjunction]] = {}
-        self._rests: dict[Term, list[tuple[Term, ...]]] = {}  # each bucket entry's other terms, in step
+        # each bucket entry's other terms, in step, by number (what the compiled count tests)
+        self._rests: dict[Term, list[bytes]] = {}
+        self._term_ids: dict[Term, int] = {}
         self._size: dict[Term, int] = {}
         self._by_terms: dict[frozenset[Term], Conjunction] = {}
         self._joined: dict[Conjunction, dict[Term, Conjunction]] = {}  # conjunction → term → joined
@@ -92,7 +98,9 @@ class ConjunctionRegistry:
             key=lambda term: (counts.get(self.single(term), 0), self._size.get(term, 0), str(term)),
         )
         self._index.setdefault(key, []).append(conjunction)
-        self._rests.setdefault(key, []).append(tuple(term for term in conjunction.terms if term is not key))
+        ids = self._term_ids
+        others = array(_UINT32, [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key])
+        self._rests.setdefault(key, []).append(others.tobytes())
         self._size[key] = self._size.get(key, 0) + 1
         return True
 
@@ -107,7 +115,7 @@ class ConjunctionRegistry:
         known, single = self._single, self.single
         singles = [known.get(term) or single(term) for term in terms]
         counts.update(singles)  # counted in C
-        return singles, count_larger(terms, self._index, self._rests, counts)
+        return singles, count_larger(terms, self._index, self._rests, self._term_ids, counts)
 
     def __len__(self) -> int:
         return len(self.satisfied_count)

@@ -29,12 +29,14 @@ __all__ = ["COMPILED", "best", "count_larger", "count_members", "merits", "table
 def count_larger(
     terms: set[Term],
     index: Mapping[Term, list[Conjunction]],
-    rests: Mapping[Term, list[tuple[Term, ...]]],
+    rests: Mapping[Term, list[bytes]],
+    term_ids: Mapping[Term, int],
     counts: Counter[Conjunction],
 ) -> list[Conjunction]:
     """The conjunctions of ``index[term]`` for each term of ``terms`` (in the set's order) all of
     whose terms held, in bucket order, each counted once in ``counts``. ``rests[term]`` is each
-    bucket entry's terms other than ``term`` (what the compiled version tests)."""
+    bucket entry's terms other than ``term``, as their numbers in ``term_ids`` (uint32s): what the
+    compiled version tests, against a bitset of the terms that held."""
     larger: list[Conjunction] = []
     holds = terms.issuperset  # the subset tests run in C, a bucket at a time
     for term in terms:
