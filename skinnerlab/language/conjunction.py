@@ -26,7 +26,7 @@ class Conjunction(frozenset[Term]):
     __slots__ = ("_text", "terms")
 
     terms: tuple[Term, ...]
-    _text: str
+    _text: str | None
 
     def __new__(cls, terms: Iterable[Term] = ()) -> Conjunction:
         ordered = tuple(terms)
@@ -41,7 +41,7 @@ class Conjunction(frozenset[Term]):
                     raise ValueError(f"term '{twice}' appears twice in the conjunction")
                 seen.add(twice)
         object.__setattr__(self, "terms", ordered)
-        object.__setattr__(self, "_text", " & ".join(map(str, ordered)))
+        object.__setattr__(self, "_text", None)  # written when first printed: the learner makes thousands
         return self
 
     def __init__(self, terms: Iterable[Term] = ()) -> None:  # the work is done in __new__
@@ -70,7 +70,11 @@ class Conjunction(frozenset[Term]):
         return self
 
     def __str__(self) -> str:
-        return self._text if self.terms else "(null conjunction)"
+        text = self._text
+        if text is None:
+            text = " & ".join(map(str, self.terms)) if self.terms else "(null conjunction)"
+            object.__setattr__(self, "_text", text)
+        return text
 
     def __repr__(self) -> str:
         return f"Conjunction({str(self)!r})"

@@ -30,9 +30,15 @@ _UINT32 = next(code for code in "IL" if array(code).itemsize == 4)
 _TAG_RANK = {TemporalTag.PAST: 0, TemporalTag.PREV: 1, TemporalTag.NOW: 2, TemporalTag.FUT: 3}
 
 
+_ORDER: dict[Term, tuple[int, str]] = {}  # each term's place in that order, worked out once
+
+
 def term_order(term: Term) -> tuple[int, str]:
     """The paper's order of terms: remembered ones first, then the present, then ``:fut``."""
-    return _TAG_RANK[term.tag], str(term.predicate)
+    found = _ORDER.get(term)
+    if found is None:
+        found = _ORDER[term] = (_TAG_RANK[term.tag], str(term.predicate))
+    return found
 
 
 class ConjunctionRegistry:
