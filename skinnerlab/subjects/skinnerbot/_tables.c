@@ -269,15 +269,19 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
     long long total = 0, total_squares = 0;
     PyObject *c;
     while ((c = PyIter_Next(iterator)) != NULL) {
-        long long r, n;
-        int failed = reward_and_samples(c, counts, baseline, rewarded, &r, &n);
+        long long r, count = 0, since = 0;
+        int failed = value_of(rewarded, c, &r);
+        if (failed == 0 && r != 0) { /* one never rewarded adds nothing: its samples are not read */
+            failed = value_of(counts, c, &count) < 0 || value_of(baseline, c, &since) < 0 ? -1 : 0;
+        }
+        long long n = count - since;
         Py_DECREF(c);
         if (failed < 0) {
             Py_DECREF(iterator);
             return NULL;
         }
         if (r == 0) {
-            continue; /* never rewarded: adds nothing */
+            continue;
         }
         if (n == 0) {
             Py_DECREF(iterator);
