@@ -18,7 +18,12 @@ machine slows both alike, and prints their ratio (issue 14's goal: the skinnerbo
 random subject). ``--long TRIALS`` runs seed 0 with the final stage's trials raised to TRIALS
 (``--set stages.delayed-match.trials=TRIALS``, 5000 is about 136,000 steps), the trace off, and
 prints the µs a step in windows of the run, and the ratio of its last 20,000 steps to steps
-5,000-25,000 (issue 14's goal: at most 1.3, a cost flat over long runs).
+5,000-25,000 (issue 14's goal: at most 1.3, a cost flat over long runs). ``--parts`` says where
+the learner's step goes: µs a step in each of its main parts (each timed from outside, which adds
+a little to each), over the seeds' whole runs.
+
+``SKINNERLAB_PURE_PYTHON=1 python benchmarks/run_rate.py ...`` times the Python table passes instead
+of the compiled ones (docs/model.md, "Speed").
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ import math
 import statistics
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from skinnerlab.engine import Engine, NullSink
@@ -80,6 +86,48 @@ def seconds_per_step_of(loaded: LoadedProtocol, seed: int, repeat: int, max_step
     return best
 
 
+#: The learner's main parts, as (module, owner, attribute): the function a part's time is spent in.
+PARTS = {
+    "counting the step (registry)": ("conjunctions", "ConjunctionRegistry", "count"),
+    "counting rewards in tables": ("skinnerbot", "Skinnerbot", "_tabulate"),
+    "growth": ("skinnerbot", None, "grow"),
+    "creation": ("creation", None, "chosen"),
+    "after a reward, in all": ("skinnerbot", "Skinnerbot", "_reinforced"),
+    "selection": ("acting", "Acting", "_select"),
+    "the whole step": ("acting", "Acting", "act"),
+}
+
+
+def parts(protocol: str, overrides: list[str], seeds: int, max_steps: int) -> None:
+    """µs a step in each of :data:`PARTS`, over whole runs of ``seeds`` seeds (trace off)."""
+    import importlib
+
+    spent = dict.fromkeys(PARTS, 0)
+
+    def timing(part: str, function: Callable[..., object]) -> Callable[..., object]:
+        def timed(*args: object, **kwargs: object) -> object:
+            start = time.perf_counter_ns()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                spent[part] += time.perf_counter_ns() - start
+
+        return timed
+
+    for part, (module_name, owner, name) in PARTS.items():
+        module = importlib.import_module(f"skinnerlab.subjects.skinnerbot.{module_name}")
+        holder = getattr(module, owner) if owner else module
+        setattr(holder, name, timing(part, getattr(holder, name)))
+    loaded = load_protocol(protocol, [*overrides, "subject={kind: skinnerbot}"])
+    start, steps = time.perf_counter_ns(), 0
+    for seed in range(seeds):
+        steps += run_protocol(loaded, seed=seed, trace=False, max_steps=max_steps).steps
+    whole = time.perf_counter_ns() - start
+    print(f"{protocol} · skinnerbot · {steps:,} steps over {seeds} seeds: {whole / steps / 1000:.0f} µs a step in all")
+    for part, nanoseconds in spent.items():
+        print(f"  {part:30s} {nanoseconds / steps / 1000:6.1f} µs a step")
+
+
 WINDOW = 1_000
 """Steps per timed window of a long run."""
 
@@ -121,7 +169,11 @@ def main() -> None:
     parser.add_argument("--max-steps", type=int, default=50_000)
     parser.add_argument("--versus", metavar="KIND", help="time the skinnerbot beside this subject, in turn")
     parser.add_argument("--long", metavar="TRIALS", type=int, help="µs a step along a run of this many final trials")
+    parser.add_argument("--parts", action="store_true", help="µs a step in each main part of the learner's step")
     args = parser.parse_args()
+    if args.parts:
+        parts(args.protocol, list(args.overrides), args.seeds, args.max_steps)
+        return
     if args.versus:
         versus(args.protocol, list(args.overrides), args.versus, args.seeds, args.repeat, args.max_steps)
         return
