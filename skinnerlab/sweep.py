@@ -59,6 +59,7 @@ if TYPE_CHECKING:
     from skinnerlab.trace import Trace
 
 __all__ = [
+    "LOCAL_CLUSTER_CONFIG",
     "RunOutcome",
     "RunTask",
     "SweepError",
@@ -385,6 +386,19 @@ def _local_outcome(future: Future[RunOutcome], task: RunTask) -> RunOutcome:
         return RunOutcome(task.run_id, "failed", error=f"the worker process failed: {type(error).__name__}: {error}")
 
 
+LOCAL_CLUSTER_CONFIG: dict[str, object] = {
+    # Each worker's statistical profiler walks its running task's stack every 10 ms, in its event loop,
+    # for a dashboard that this cluster does not serve: 0.3-0.7 s of a worker's CPU per 20 magazine runs.
+    "distributed.worker.profile.enabled": False,
+    # Every server (the scheduler and the nannies in this process, each worker in its own) measures its
+    # event loop's latency every 20 ms; once a second still reports a loop blocked for the 3 s limit.
+    "distributed.admin.tick.interval": "1s",
+}
+"""Dask settings of the LocalCluster that ``--cluster local:N`` starts (a cluster at ``--scheduler`` keeps its own):
+on a 2-core machine every CPU second the scheduler, the nannies and the workers' event loops spend is taken
+from the runs. The nannies pass them on to the worker processes they start (and restart)."""
+
+
 @contextlib.contextmanager
 def dask_client(*, scheduler: str | None = None, workers: int | None = None) -> Iterator[Any]:
     """A Dask client of the scheduler at ``scheduler``, or of a new LocalCluster of ``workers`` processes."""
@@ -405,7 +419,9 @@ def dask_client(*, scheduler: str | None = None, workers: int | None = None) -> 
         finally:
             client.close()
         return
-    with _workers_ignore_interrupts():
+    from dask import config as dask_config
+
+    with _workers_ignore_interrupts(), dask_config.set(LOCAL_CLUSTER_CONFIG):
         cluster = dask.LocalCluster(
             n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
         )

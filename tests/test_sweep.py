@@ -19,7 +19,7 @@ from typer.testing import CliRunner
 
 from skinnerlab.cli import app
 from skinnerlab.errors import ProtocolError, SweepError, SweepInterruptedError
-from skinnerlab.sweep import RunOutcome, run_sweep
+from skinnerlab.sweep import RunOutcome, dask_client, run_sweep
 from skinnerlab.sweep_grid import SweepSpec, parse_grid
 from skinnerlab.sweep_results import RESULTS_CSV, RESULTS_PARQUET, read_results
 from skinnerlab.trace import read_trace
@@ -257,6 +257,27 @@ def test_a_worker_killed_mid_sweep_has_its_run_retried_elsewhere(tmp_path: Path)
     assert sorted(row["seed"] for row in rows) == list(range(1, 9))
     for path in (tmp_path / "runs").iterdir():
         assert read_trace(path).complete
+
+
+def _worker_settings(dask_worker: Any) -> tuple[bool, bool, float]:
+    import dask
+
+    profiling = dask.config.get("distributed.worker.profile.enabled")
+    return profiling, "profile" in dask_worker.periodic_callbacks, dask_worker._tick_interval
+
+
+def test_the_local_cluster_runs_its_workers_without_the_dashboard_profiler() -> None:
+    """``--cluster local:N`` starts its workers with LOCAL_CLUSTER_CONFIG (the nannies pass it on): no
+    statistical profiler sampling every run, event loops checked once a second; this process's config is
+    left as it was."""
+    import dask
+
+    before = dask.config.get("distributed.worker.profile.enabled")
+    with dask_client(workers=2) as client:
+        settings = client.run(_worker_settings)
+        scheduler_tick = client.run_on_scheduler(lambda dask_scheduler: dask_scheduler._tick_interval)
+    assert list(settings.values()) == [(False, False, 1.0)] * 2 and scheduler_tick == 1.0
+    assert dask.config.get("distributed.worker.profile.enabled") == before
 
 
 def test_traces_of_runs_shared_by_two_sweeps_are_shared(reference: Path, tmp_path: Path) -> None:
