@@ -16,6 +16,7 @@ the same bytes from any directory.
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import os
@@ -115,6 +116,14 @@ class _Tally:
 
 
 def _versions() -> dict[str, str]:
+    """The versions a trace records (a copy: the caller may change it)."""
+    return dict(_installed_versions())
+
+
+@functools.cache
+def _installed_versions() -> dict[str, str]:
+    """Python's and the packages' versions, looked up once per process: ``importlib.metadata`` searches
+    every path entry for each package on each call: about 10 ms a trace, 5 % of a magazine run."""
     found = {"python": platform.python_version()}
     for package in ("skinnerlab", "mcap", "lark", "pydantic", "typer", "pyyaml"):
         try:

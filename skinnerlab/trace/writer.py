@@ -9,6 +9,7 @@ message's ``sequence`` is its place in the order written, so readers can restore
 
 from __future__ import annotations
 
+import functools
 import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -45,8 +46,13 @@ def library_name() -> str:
     return f"skinnerlab {__version__}"
 
 
+@functools.cache
 def schema_bytes(cls: type[Record]) -> bytes:
-    """The JSON Schema of a record type as deterministic bytes (sorted keys, compact)."""
+    """The JSON Schema of a record type as deterministic bytes (sorted keys, compact).
+
+    Made once per record type and process: pydantic builds the schema afresh on every call, and the
+    schemas of one trace took about 20 ms, a tenth of a magazine run, for the same bytes every time.
+    """
     return json.dumps(cls.model_json_schema(), sort_keys=True, separators=(",", ":")).encode()
 
 
