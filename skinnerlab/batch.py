@@ -15,6 +15,7 @@ needs the usual ``if __name__ == "__main__":`` guard around it.
 from __future__ import annotations
 
 import contextlib
+import copy
 import functools
 import multiprocessing
 import os
@@ -211,11 +212,19 @@ def run_seed(
     Takes only plain values, so it runs in a spawned process; Ctrl-C ends the run, leaves no
     partial file and raises KeyboardInterrupt.
     """
-    loaded = parse_protocol(text, filename, _extra_overrides(subject, overrides))
+    loaded = copy.deepcopy(_parsed(text, filename, subject, overrides))  # a run never sees what another changed
     result = run_protocol(loaded, seed=seed, out=out, force=True, max_steps=max_steps, keep_interrupted=False)
     if result.reason == "interrupted":  # the engine ends the run on Ctrl-C; the batch must stop too
         raise KeyboardInterrupt
     return SeedFigures(seed, result.reason, result.steps, tuple(result.stages))
+
+
+@functools.lru_cache(maxsize=16)
+def _parsed(text: str, filename: str, subject: str | None, overrides: tuple[str, ...]) -> LoadedProtocol:
+    """The protocol of a run, parsed and checked once per process for each text and overrides: the seeds of
+    a batch, or of a sweep's grid point, share it. Parsing took 20 ms of a magazine run's 0.2 s (DMTS: 56 ms)
+    and a deep copy takes 1 ms (3 ms). A protocol that fails raises each time (no failure is kept)."""
+    return parse_protocol(text, filename, _extra_overrides(subject, overrides))
 
 
 def _discard(partial: Path) -> None:

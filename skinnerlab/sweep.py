@@ -262,7 +262,8 @@ def run_sweep(
     _directory(directory)
     for name in (RESULTS_PARQUET, RESULTS_CSV):  # refuse before any run, not after all of them
         check_output(directory / name, force=True, what="a results table", ours=is_results_table, error=SweepError)
-    tasks = _tasks(plan, base.text, base.filename, spec.subject, fixed, directory, ship_traces)
+    kind = loaded.protocol.subject.kind  # with --subject and the fixed overrides applied, as every run has it
+    tasks = _tasks(plan, base.text, base.filename, spec.subject, kind, fixed, directory, ship_traces)
     result = SweepResult(loaded.protocol.name, directory, plan.keys, [(t.run_id, p, t.seed) for t, p in tasks])
     if planned is not None:
         planned(len(tasks))
@@ -315,14 +316,13 @@ def _tasks(
     text: str,
     filename: str,
     subject: str | None,
+    kind: str,
     fixed: tuple[str, ...],
     directory: Path,
     ship: bool,
 ) -> list[tuple[RunTask, tuple[Any, ...]]]:
-    """Each (point, seed) as a task, in plan order; the trace path is absolute, for workers elsewhere."""
-    from skinnerlab.batch import _extra_overrides as extra
-
-    kind = parse_protocol(text, filename, extra(subject, fixed)).protocol.subject.kind if subject is None else subject
+    """Each (point, seed) as a task, in plan order; the trace path is absolute, for workers elsewhere.
+    ``kind`` is the runs' subject (a run's id names it)."""
     traces = (directory / TRACES).absolute()
     tasks = []
     for point in plan.points:
