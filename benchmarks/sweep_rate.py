@@ -15,18 +15,23 @@ Three measurements, each into a fresh temporary directory (nothing is skipped):
   written. The goal is at most 50 ms;
 - speed-up: the sweep on ``--cluster local:1`` and on ``--cluster local:2`` as a user runs it (the
   cluster's start included), and on already started clusters of 1 and 2 workers (start excluded). The
-  goal is at least 1.7x on a machine with two free cores.
+  goal is at least 1.7x on a machine with two free cores;
+- what two cores give this work without any Dask: the same runs split between two spawned processes
+  running at once (each after its imports, as the runs alone), against the runs alone. Two busy cores
+  share caches, memory and, on a virtual machine, a host: the sweep's speed-up cannot exceed this.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import multiprocessing
 import os
 import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from skinnerlab.run import run_protocol
 from skinnerlab.sweep import dask_client, run_sweep
@@ -57,6 +62,28 @@ def sweep(spec: SweepSpec, in_workers: list[float] | None = None, **backend: obj
             in_workers.extend(outcome.seconds for outcome in result.outcomes.values())
 
     return work
+
+
+def _half(seeds: tuple[int, ...], folder: str, start: Any) -> None:
+    """One of two processes of :func:`two_processes`: wait for the other, then run its seeds."""
+    start.wait()
+    for seed in seeds:
+        run_protocol(MAGAZINE, seed=seed, overrides=[KEY], out=Path(folder) / f"{seed}.mcap")
+
+
+def two_processes(seeds: tuple[int, ...]) -> float:
+    """Seconds of the runs split between two spawned processes at once, from both ready to both done."""
+    context = multiprocessing.get_context("spawn")
+    start = context.Barrier(3)
+    with tempfile.TemporaryDirectory() as folder:
+        halves = [context.Process(target=_half, args=(seeds[i::2], folder, start)) for i in (0, 1)]
+        for process in halves:
+            process.start()
+        start.wait()  # both have imported skinnerlab (the main module), as this process had for the runs alone
+        began = time.perf_counter()
+        for process in halves:
+            process.join()
+        return time.perf_counter() - began
 
 
 def main() -> None:
@@ -98,6 +125,11 @@ def main() -> None:
     print(
         f"--cluster local:1: {cold[1]:6.2f} s   --cluster local:2: {cold[2]:6.2f} s;"
         f" speed-up {cold[1] / cold[2]:.2f}x (each cluster's start included)"
+    )
+    pair = two_processes(seeds)
+    print(
+        f"the runs in two processes at once, no Dask: {pair:6.2f} s; {runs / pair:.2f}x the runs alone"
+        " (what two cores give this work)"
     )
 
 
