@@ -69,6 +69,22 @@ static int check_dicts(PyObject *const *args, Py_ssize_t from, Py_ssize_t to)
     return 0;
 }
 
+/* The checks each function makes of its arguments: how many, a list at `list_at` (none if -1), and
+   dicts at `dicts_from` up to `dicts_to`; -1 and a TypeError when one fails. */
+static int check_arguments(const char *name, PyObject *const *args, Py_ssize_t nargs, Py_ssize_t expected,
+                           Py_ssize_t list_at, Py_ssize_t dicts_from, Py_ssize_t dicts_to)
+{
+    if (nargs != expected) {
+        PyErr_Format(PyExc_TypeError, "%s takes %zd arguments", name, expected);
+        return -1;
+    }
+    if (list_at >= 0 && !PyList_Check(args[list_at])) {
+        PyErr_Format(PyExc_TypeError, "%s: argument %zd must be a list", name, list_at + 1);
+        return -1;
+    }
+    return check_dicts(args, dicts_from, dicts_to);
+}
+
 PyDoc_STRVAR(count_larger_doc,
              "count_larger(terms, index, rests, term_ids, counts) -> list\n\n"
              "The conjunctions of index[term] for each term of `terms` whose other terms all held, in "
@@ -90,16 +106,12 @@ static int all_held(const char *rest, Py_ssize_t length, const uint64_t *held, s
 
 static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 5) {
-        PyErr_SetString(PyExc_TypeError, "count_larger takes 5 arguments");
+    if (check_arguments("count_larger", args, nargs, 5, -1, 1, 5) < 0) {
         return NULL;
     }
     PyObject *terms = args[0], *index = args[1], *rests = args[2], *term_ids = args[3], *counts = args[4];
     if (!PyAnySet_Check(terms)) {
         PyErr_SetString(PyExc_TypeError, "terms must be a set");
-        return NULL;
-    }
-    if (check_dicts(args, 1, 5) < 0) {
         return NULL;
     }
     /* the terms that held, as bits by their numbers */
@@ -208,13 +220,12 @@ PyDoc_STRVAR(count_members_doc,
 
 static PyObject *count_members(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 3) {
-        PyErr_SetString(PyExc_TypeError, "count_members takes 3 arguments");
+    if (check_arguments("count_members", args, nargs, 3, 1, 0, 1) < 0) {
         return NULL;
     }
     PyObject *counter = args[0], *items = args[1], *members = args[2];
-    if (!PyDict_Check(counter) || !PyList_Check(items) || !PyAnySet_Check(members)) {
-        PyErr_SetString(PyExc_TypeError, "count_members takes a dict, a list and a set");
+    if (!PyAnySet_Check(members)) {
+        PyErr_SetString(PyExc_TypeError, "members must be a set");
         return NULL;
     }
     PyObject *one = PyLong_FromLong(1);
@@ -253,11 +264,7 @@ PyDoc_STRVAR(table_sums_doc,
 
 static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 4) {
-        PyErr_SetString(PyExc_TypeError, "table_sums takes 4 arguments");
-        return NULL;
-    }
-    if (check_dicts(args, 1, 4) < 0) {
+    if (check_arguments("table_sums", args, nargs, 4, -1, 1, 4) < 0) {
         return NULL;
     }
     PyObject *counts = args[1], *baseline = args[2], *rewarded = args[3];
@@ -313,14 +320,7 @@ PyDoc_STRVAR(best_doc,
 
 static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 6) {
-        PyErr_SetString(PyExc_TypeError, "best takes 6 arguments");
-        return NULL;
-    }
-    if (!PyList_Check(args[0]) || check_dicts(args, 3, 6) < 0) {
-        if (!PyErr_Occurred()) {
-            PyErr_SetString(PyExc_TypeError, "conjunctions must be a list");
-        }
+    if (check_arguments("best", args, nargs, 6, 0, 3, 6) < 0) {
         return NULL;
     }
     double rate_bar = PyFloat_AsDouble(args[1]), reward_bar = PyFloat_AsDouble(args[2]);
@@ -356,14 +356,7 @@ PyDoc_STRVAR(merits_doc,
 
 static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (nargs != 4) {
-        PyErr_SetString(PyExc_TypeError, "merits takes 4 arguments");
-        return NULL;
-    }
-    if (!PyList_Check(args[0]) || check_dicts(args, 1, 4) < 0) {
-        if (!PyErr_Occurred()) {
-            PyErr_SetString(PyExc_TypeError, "conjunctions must be a list");
-        }
+    if (check_arguments("merits", args, nargs, 4, 0, 1, 4) < 0) {
         return NULL;
     }
     PyObject *conjunctions = args[0], *counts = args[1], *baseline = args[2], *rewarded = args[3];
