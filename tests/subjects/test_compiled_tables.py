@@ -13,6 +13,7 @@ import subprocess
 import sys
 import sysconfig
 from collections import Counter
+from itertools import pairwise
 from pathlib import Path
 
 import pytest
@@ -172,3 +173,20 @@ def test_the_pinned_run_is_the_same_with_the_python_tables() -> None:
         [sys.executable, "-c", script], cwd=ROOT, env=environment, capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr[-2000:]
+
+
+@needs_compiled
+def test_counting_with_more_terms_than_the_bitset_on_the_stack() -> None:
+    """Past 2,048 numbered terms the compiled count keeps its bitset on the heap: the same results."""
+    assert COMPILED is not None
+    many = [Term(Predicate("SEE", f"x{i}")) for i in range(2_200)]
+    registry = ConjunctionRegistry()
+    for first, second in pairwise(many):
+        registry.add(Conjunction((first, second)))
+    held = set(many[2_000:2_150]) | set(many[:3])
+    parts = (registry._index, registry._rests, registry._term_ids)
+    python_counts, compiled_counts = Counter(registry.satisfied_count), Counter(registry.satisfied_count)
+    expected = tables.PYTHON["count_larger"](held, *parts, python_counts)
+    assert len(registry._term_ids) > 2_048 and len(expected) > 100
+    assert COMPILED.count_larger(held, *parts, compiled_counts) == expected
+    assert compiled_counts == python_counts
