@@ -20,6 +20,11 @@ from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
 
 __all__ = ["Conditioning", "chain_levels"]
 
+#: The names of predicates that are never stimuli: places, moves and the subject's own (R10).
+_NOT_STIMULI = frozenset((PLACE, MOVE, *INTERNAL))
+#: The names of predicates that name no goal in a fixed set's chain: places and the subject's own.
+_NO_GOAL = frozenset((PLACE, *INTERNAL))
+
 
 class Conditioning:
     """Which stimuli of a good predictor become conditioned reinforcers, for a subject whose own
@@ -36,7 +41,7 @@ class Conditioning:
             found = self._stimuli[conjunction] = tuple(
                 term.predicate
                 for term in conjunction
-                if not (term.predicate.name in (PLACE, MOVE, *INTERNAL) or term.predicate in self.actions)
+                if not (term.predicate.name in _NOT_STIMULI or term.predicate in self.actions)
             )
         return found
 
@@ -75,7 +80,7 @@ def chain_levels(
                 continue
             for term in predictor.antecedent:
                 predicate = term.predicate
-                if predicate.name in (PLACE, *INTERNAL):
+                if predicate.name in _NO_GOAL:
                     continue
                 goal = (
                     Predicate(CAN, predicate)
