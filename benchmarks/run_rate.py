@@ -22,6 +22,9 @@ prints the µs a step in windows of the run, and the ratio of its last 20,000 st
 the learner's step goes: µs a step in each of its main parts (each timed from outside, which adds
 a little to each), over the seeds' whole runs.
 
+It first says which of the learner's modules run compiled (setup.py): all of them after
+``pip install .`` where a C compiler is, only the table passes after ``pip install -e .`` (an
+editable install; ``--parts`` needs one, since compiled calls cannot be timed from outside).
 ``SKINNERLAB_PURE_PYTHON=1 python benchmarks/run_rate.py ...`` times the Python table passes instead
 of the compiled ones (docs/model.md, "Speed").
 """
@@ -39,6 +42,7 @@ from pathlib import Path
 from skinnerlab.engine import Engine, NullSink
 from skinnerlab.protocol import LoadedProtocol, load_protocol
 from skinnerlab.run import run_protocol
+from skinnerlab.subjects.skinnerbot import compiled_modules, tables
 
 
 def seconds_per_step(loaded: LoadedProtocol, trace: bool, seeds: int, repeat: int, max_steps: int) -> list[float]:
@@ -102,6 +106,9 @@ def parts(protocol: str, overrides: list[str], seeds: int, max_steps: int) -> No
     """µs a step in each of :data:`PARTS`, over whole runs of ``seeds`` seeds (trace off)."""
     import importlib
 
+    if set(compiled_modules()) > {"_tables"}:
+        # compiled calls go straight from one function to the next: nothing to wrap from outside
+        raise SystemExit("--parts times the learner's Python: run it from an editable install (pip install -e .)")
     spent = dict.fromkeys(PARTS, 0)
 
     def timing(part: str, function: Callable[..., object]) -> Callable[..., object]:
@@ -171,6 +178,8 @@ def main() -> None:
     parser.add_argument("--long", metavar="TRIALS", type=int, help="µs a step along a run of this many final trials")
     parser.add_argument("--parts", action="store_true", help="µs a step in each main part of the learner's step")
     args = parser.parse_args()
+    compiled = ", ".join(compiled_modules()) or "none"
+    print(f"compiled modules of the learner: {compiled}{' (table passes in Python)' if not tables.COMPILED else ''}")
     if args.parts:
         parts(args.protocol, list(args.overrides), args.seeds, args.max_steps)
         return

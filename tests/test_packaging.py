@@ -59,11 +59,21 @@ def test_wheel_contains_the_grammar(wheel: Path) -> None:
 
 
 @pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler here")
-def test_wheel_carries_the_compiled_tables_where_a_compiler_is(wheel: Path) -> None:
-    """setup.py's optional extension: built wherever the machine can, skipped (Python twins) elsewhere."""
+def test_wheel_carries_the_compiled_core_where_a_compiler_is(wheel: Path) -> None:
+    """setup.py's optional extensions, built wherever the machine can (the Python runs elsewhere): the
+    table passes, and each learner module compiled by mypyc with their shared library, beside the
+    ``.py`` files, which the wheel keeps."""
     with zipfile.ZipFile(wheel) as archive:
         names = archive.namelist()
-    assert any(name.startswith("skinnerlab/subjects/skinnerbot/_tables.") for name in names), names
+    learner = REPO / "skinnerlab" / "subjects" / "skinnerbot"
+    compiled = {name.split(".")[0] for name in names if name.endswith((".so", ".pyd"))}
+    expected = {
+        f"skinnerlab/subjects/skinnerbot/{path.stem}"
+        for path in learner.glob("*.py")
+        if path.name not in ("__init__.py", "tables.py")
+    }
+    assert compiled == {*expected, "skinnerlab/subjects/skinnerbot/_tables", "skinnerlab_learner__mypyc"}
+    assert {f"skinnerlab/subjects/skinnerbot/{path.name}" for path in learner.glob("*.py")} <= set(names)
 
 
 def test_installed_wheel_finds_its_grammar(wheel: Path, tmp_path: Path) -> None:

@@ -1,8 +1,10 @@
-"""The compiled table passes and their Python twins give the same results, bit for bit (tables.py).
+"""The compiled core and the Python it stands in for give the same results, bit for bit (setup.py).
 
-Where ``pip install`` found a C compiler the learner runs the compiled ones; the Python ones run
-elsewhere, or with SKINNERLAB_PURE_PYTHON=1. Each pair is compared on random tables (hypothesis),
-and a whole pinned run is repeated with the Python ones in a fresh process.
+Where ``pip install`` found a C compiler the learner runs compiled: its table passes in C
+(tables.py, against their Python twins), its other modules through mypyc; the Python runs
+elsewhere, in an editable install, or (the table passes) with SKINNERLAB_PURE_PYTHON=1. Each pair
+of table passes is compared on random tables (hypothesis), and the whole pinned run is repeated in
+a fresh process with the Python tables, and with no compiled module at all.
 """
 
 from __future__ import annotations
@@ -20,10 +22,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import skinnerlab
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
-from skinnerlab.subjects.skinnerbot import tables
+from skinnerlab.subjects.skinnerbot import compiled_modules, tables
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -39,8 +42,15 @@ def _compiler() -> str | None:
 
 
 @pytest.mark.skipif(_compiler() is None, reason="no C compiler: the Python twins run")
-def test_the_compiled_tables_are_built_and_used_where_a_compiler_is() -> None:
+def test_the_compiled_core_is_built_and_used_where_a_compiler_is() -> None:
     assert COMPILED is not None, "pip install should have built skinnerlab/subjects/skinnerbot/_tables.c"
+    learner = sorted(
+        path.stem for path in Path(tables.__file__).parent.glob("*.py") if path.name not in ("__init__.py", "tables.py")
+    )
+    if Path(skinnerlab.__file__).resolve().is_relative_to(ROOT):
+        assert compiled_modules() == ["_tables"]  # an editable install: the learner's .py files run, as edited
+    else:
+        assert compiled_modules() == ["_tables", *learner]  # mypyc compiled every one of them, or none
     pure = os.environ.get("SKINNERLAB_PURE_PYTHON", "") not in ("", "0")
     assert tables.COMPILED is not pure
 
@@ -159,16 +169,27 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
         COMPILED.table_sums([NULL], Counter(), Counter(), Counter({NULL: 1}))
 
 
-def test_the_pinned_run_is_the_same_with_the_python_tables() -> None:
-    """The behaviour pin, in a fresh process that runs the Python twins."""
+@pytest.mark.parametrize("python", ["tables", "everything"])
+def test_the_pinned_run_is_the_same_in_python(python: str, tmp_path: Path) -> None:
+    """The behaviour pin, in a fresh process: with the Python table passes, and with no compiled
+    module at all (a copy of the installed package without them)."""
+    environment = {**os.environ, "SKINNERLAB_PURE_PYTHON": "1"}
+    learner = "any"  # the table passes alone in Python: the learner as installed
+    if python == "everything":
+        learner = "none"
+        if set(compiled_modules()) > {"_tables"}:
+            # compiled by mypyc: import a copy of the package without its extension modules instead
+            copied = tmp_path / "skinnerlab"
+            shutil.copytree(Path(skinnerlab.__file__).parent, copied, ignore=shutil.ignore_patterns("*.so", "*.pyd"))
+            environment["PYTHONPATH"] = os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])
     script = (
         "import sys; sys.path.insert(0, 'tests/subjects')\n"
-        "from skinnerlab.subjects.skinnerbot import tables\n"
+        "from skinnerlab.subjects.skinnerbot import compiled_modules, tables\n"
         "assert not tables.COMPILED\n"
+        f"assert {learner!r} == 'any' or set(compiled_modules()) <= {{'_tables'}}, compiled_modules()\n"
         "import test_behaviour_pinned as pin\n"
         "pin.test_the_learner_behaves_exactly_as_pinned_on_dmts()\n"
     )
-    environment = {**os.environ, "SKINNERLAB_PURE_PYTHON": "1"}
     done = subprocess.run(
         [sys.executable, "-c", script], cwd=ROOT, env=environment, capture_output=True, text=True, timeout=300
     )

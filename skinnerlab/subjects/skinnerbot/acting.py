@@ -14,6 +14,8 @@ from __future__ import annotations
 import random
 from typing import Generic, TypeVar
 
+from mypy_extensions import mypyc_attr
+
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
@@ -48,6 +50,7 @@ P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePredictor | None]
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # compiled (setup.py), and open to subclasses in Python
 class Acting(Subject, Generic[P]):
     """A subject that acts on its predictors: working memory, known reinforcers, selection (§2.5)."""
 

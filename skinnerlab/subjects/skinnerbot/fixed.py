@@ -11,6 +11,8 @@ from __future__ import annotations
 import random
 from collections.abc import Iterable, Mapping, Sequence
 
+from mypy_extensions import mypyc_attr
+
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.predictor import Predictor
 from skinnerlab.parameters import PredictorsParameters
@@ -25,6 +27,7 @@ __all__ = ["PredictorsSubject", "levels_from_text"]
 _UNREACHED = 99
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # compiled (setup.py), and open to subclasses in Python
 class PredictorsSubject(Acting[PredictorsParameters]):
     """A fixed predictor set (``parameters.predictors``) with the skinnerbot's action selection."""
 

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import random
 
+from mypy_extensions import mypyc_attr
+
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.parameters import SkinnerbotParameters
@@ -34,6 +36,7 @@ from skinnerlab.subjects.subject import SubjectContext
 __all__ = ["NOT_REINFORCED", "Skinnerbot"]
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # a variant of the model may subclass it in Python
 class Skinnerbot(Acting[SkinnerbotParameters]):
     """The learning skinnerbot."""
 
