@@ -47,7 +47,7 @@ def test_the_compiled_core_is_built_and_used_where_a_compiler_is() -> None:
     learner = sorted(
         path.stem for path in Path(tables.__file__).parent.glob("*.py") if path.name not in ("__init__.py", "tables.py")
     )
-    if Path(skinnerlab.__file__).resolve().is_relative_to(ROOT):
+    if Path(skinnerlab.__file__).resolve().parent == ROOT / "skinnerlab":
         assert compiled_modules() == ["_tables"]  # an editable install: the learner's .py files run, as edited
     else:
         assert compiled_modules() == ["_tables", *learner]  # mypyc compiled every one of them, or none
