@@ -34,7 +34,6 @@ from mcap.records import (
     Footer,
     Header,
     McapRecord,
-    Message,
     MessageIndex,
     Metadata,
     MetadataIndex,
@@ -60,30 +59,42 @@ class _Output(Protocol):
     def tell(self) -> int: ...
 
 
+#: A message record's fixed part (MCAP spec, "Message"): opcode, record length, channel id,
+#: sequence, log time, publish time, all little-endian; the message's data follows.
+_MESSAGE_HEAD = struct.Struct("<BQHIQQ")
+_MESSAGE_FIELDS = _MESSAGE_HEAD.size - 9  # the record length counts what follows opcode and length
+
+
 class _ChunkBuilder:
     """The messages of one chunk in progress, with their per-channel message indexes."""
 
     def __init__(self) -> None:
-        self.records = RecordBuilder()
+        self.records = bytearray()
         self.indexes: dict[int, list[tuple[int, int]]] = {}
         self.start_time = 0
         self.end_time = 0
         self.messages = 0
 
-    def add(self, message: Message) -> None:
-        """Append a message, noting its offset in the chunk under its channel."""
+    def add(self, channel_id: int, log_time: int, publish_time: int, sequence: int, data: bytes) -> None:
+        """Append a message, noting its offset in the chunk under its channel. The record's bytes
+        are packed here at once, as ``mcap.records.Message.write`` lays them out field by field
+        (the trace's hot path: one a record)."""
         if self.messages == 0:
-            self.start_time = message.log_time
-        self.start_time = min(self.start_time, message.log_time)
-        self.end_time = max(self.end_time, message.log_time)
-        self.indexes.setdefault(message.channel_id, []).append((message.log_time, self.records.count))
+            self.start_time = log_time
+        self.start_time = min(self.start_time, log_time)
+        self.end_time = max(self.end_time, log_time)
+        records = self.records
+        self.indexes.setdefault(channel_id, []).append((log_time, len(records)))
         self.messages += 1
-        message.write(self.records)
+        records += _MESSAGE_HEAD.pack(
+            Opcode.MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence, log_time, publish_time
+        )
+        records += data
 
     @property
     def size(self) -> int:
         """Uncompressed bytes so far."""
-        return self.records.count
+        return len(self.records)
 
 
 class SplitWriter:
@@ -175,9 +186,6 @@ class SplitWriter:
 
     def add_message(self, *, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
         """Append a message to its stream's chunk, finishing chunks that are full."""
-        message = Message(
-            channel_id=channel_id, log_time=log_time, data=data, publish_time=publish_time, sequence=sequence
-        )
         if self._messages == 0:
             self._start_time = log_time
         self._start_time = min(self._start_time, log_time)
@@ -185,11 +193,11 @@ class SplitWriter:
         self._messages += 1
         self._counts[channel_id] += 1
         if channel_id in self._bulk_channels:
-            self._bulk.add(message)
+            self._bulk.add(channel_id, log_time, publish_time, sequence, data)
             if self._bulk.size > self._chunk_size:
                 self._finish_chunks()
         else:
-            self._events.add(message)
+            self._events.add(channel_id, log_time, publish_time, sequence, data)
             if self._events.size > self._chunk_size:
                 self._finish_chunk(self._events)
                 self._events = _ChunkBuilder()
@@ -209,7 +217,7 @@ class SplitWriter:
         """Compress and write a chunk and its message indexes in one write; index it."""
         if builder.messages == 0:
             return
-        raw = builder.records.end()
+        raw = bytes(builder.records)
         compressed = zstandard.compress(raw)
         chunk = Chunk(
             message_start_time=builder.start_time,
