@@ -4,8 +4,9 @@ A run writes one StepRecord per step and far fewer of everything else (trials, s
 predictors, reinforcers, the run's end). Keeping the two apart lets a reader take the summary,
 the trials or the predictors from the small event chunks without decompressing a single step,
 and find any range of steps from the chunk indexes' times. :class:`SplitWriter` has the calls of
-``mcap.writer.Writer`` that the trace writer uses, built from mcap's own record classes, so the
-file stays a plain MCAP that any reader takes: schemas and channels first (outside chunks), then
+``mcap.writer.Writer`` that the trace writer uses, built from mcap's own record classes (but for
+messages and their indexes, the hot path, which it packs itself in the same layout), so the file
+stays a plain MCAP that any reader takes: schemas and channels first (outside chunks), then
 chunks with their message indexes, then the summary (schemas, channels, statistics, chunk,
 attachment and metadata indexes, summary offsets) and the footer.
 
@@ -34,7 +35,6 @@ from mcap.records import (
     Footer,
     Header,
     McapRecord,
-    MessageIndex,
     Metadata,
     MetadataIndex,
     Schema,
@@ -63,6 +63,16 @@ class _Output(Protocol):
 #: sequence, log time, publish time, all little-endian; the message's data follows.
 _MESSAGE_HEAD = struct.Struct("<BQHIQQ")
 _MESSAGE_FIELDS = _MESSAGE_HEAD.size - 9  # the record length counts what follows opcode and length
+_MESSAGE = int(Opcode.MESSAGE)  # a plain int: an enum member costs a descriptor call, and its packing more
+_MESSAGE_INDEX = int(Opcode.MESSAGE_INDEX)
+
+
+def _message_index(channel_id: int, entries: list[int]) -> bytes:
+    """A message index record (MCAP spec, "Message Index") from its entries laid flat, each
+    message's log time then its offset in the chunk, as ``mcap.records.MessageIndex.write``
+    writes them one by one."""
+    size = 8 * len(entries)
+    return struct.pack(f"<BQHI{len(entries)}Q", _MESSAGE_INDEX, 2 + 4 + size, channel_id, size, *entries)
 
 
 class _ChunkBuilder:
@@ -70,7 +80,7 @@ class _ChunkBuilder:
 
     def __init__(self) -> None:
         self.records = bytearray()
-        self.indexes: dict[int, list[tuple[int, int]]] = {}
+        self.indexes: dict[int, list[int]] = {}  # per channel: each message's log time and offset, flat
         self.start_time = 0
         self.end_time = 0
         self.messages = 0
@@ -84,10 +94,10 @@ class _ChunkBuilder:
         self.start_time = min(self.start_time, log_time)
         self.end_time = max(self.end_time, log_time)
         records = self.records
-        self.indexes.setdefault(channel_id, []).append((log_time, len(records)))
+        self.indexes.setdefault(channel_id, []).extend((log_time, len(records)))
         self.messages += 1
         records += _MESSAGE_HEAD.pack(
-            Opcode.MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence, log_time, publish_time
+            _MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence, log_time, publish_time
         )
         records += data
 
@@ -234,7 +244,7 @@ class SplitWriter:
         offsets = {}
         for channel_id in sorted(builder.indexes):
             offsets[channel_id] = start + records.count
-            MessageIndex(channel_id=channel_id, records=builder.indexes[channel_id]).write(records)
+            records.write(_message_index(channel_id, builder.indexes[channel_id]))
         self._emit(records.end())
         self._chunks += 1
         self._chunk_indexes.append(
