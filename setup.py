@@ -16,6 +16,7 @@ Where no C compiler is found, or a build fails, ``pip install`` goes on with the
 
 from __future__ import annotations
 
+import functools
 import os
 import sys
 from pathlib import Path
@@ -29,8 +30,9 @@ LEARNER = Path("skinnerlab", "subjects", "skinnerbot")
 INTERPRETED = {"__init__.py", "tables.py"}
 
 
+@functools.cache
 def _compiled_learner() -> list[Extension]:
-    """The learner's modules as mypyc extensions, or none where mypyc is not installed."""
+    """The learner's modules as mypyc extensions, or none where mypyc is not installed (once a process)."""
     try:
         from mypyc.build import mypycify
     except ImportError:  # a build without pyproject.toml's build requirements
@@ -68,9 +70,10 @@ class BuildCompiledCore(build_ext):
 
     def finalize_options(self) -> None:
         if self.distribution.ext_modules and _builds_for_install() and not self.inplace:
-            learner = _compiled_learner()
-            self.learner = tuple(ext.name for ext in learner)
-            self.distribution.ext_modules = [*self.distribution.ext_modules, *learner]
+            self.learner = tuple(ext.name for ext in _compiled_learner())
+            known = {ext.name for ext in self.distribution.ext_modules}  # finalized again: add them once
+            new = [ext for ext in _compiled_learner() if ext.name not in known]
+            self.distribution.ext_modules = [*self.distribution.ext_modules, *new]
         super().finalize_options()
 
     def build_extensions(self) -> None:
