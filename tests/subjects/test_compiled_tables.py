@@ -174,9 +174,9 @@ def test_the_pinned_run_is_the_same_in_python(python: str, tmp_path: Path) -> No
     """The behaviour pin, in a fresh process: with the Python table passes, and with no compiled
     module at all (a copy of the installed package without them)."""
     environment = {**os.environ, "SKINNERLAB_PURE_PYTHON": "1"}
-    learner = "any"  # the table passes alone in Python: the learner as installed
+    learner_in_python = ""  # the table passes alone in Python: the learner as installed
     if python == "everything":
-        learner = "none"
+        learner_in_python = "assert set(compiled_modules()) <= {'_tables'}, compiled_modules()\n"
         if set(compiled_modules()) > {"_tables"}:
             # compiled by mypyc: import a copy of the package without its extension modules instead
             copied = tmp_path / "skinnerlab"
@@ -186,7 +186,7 @@ def test_the_pinned_run_is_the_same_in_python(python: str, tmp_path: Path) -> No
         "import sys; sys.path.insert(0, 'tests/subjects')\n"
         "from skinnerlab.subjects.skinnerbot import compiled_modules, tables\n"
         "assert not tables.COMPILED\n"
-        f"assert {learner!r} == 'any' or set(compiled_modules()) <= {{'_tables'}}, compiled_modules()\n"
+        f"{learner_in_python}"
         "import test_behaviour_pinned as pin\n"
         "pin.test_the_learner_behaves_exactly_as_pinned_on_dmts()\n"
     )

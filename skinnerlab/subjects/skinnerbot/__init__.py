@@ -33,8 +33,8 @@ __all__ = [
 
 def compiled_modules() -> list[str]:
     """The learner's modules that run compiled (an extension module in place of the ``.py`` file),
-    by name: all of them where ``pip install`` compiled them (setup.py), none in an editable
-    install or where no C compiler was found."""
+    by name: all of them where ``pip install`` compiled them (setup.py), only ``_tables`` (the table
+    passes) in an editable install, none where no C compiler was found."""
     compiled = []
     for module in pkgutil.iter_modules(__path__):
         spec = importlib.util.find_spec(f"{__name__}.{module.name}")
