@@ -14,9 +14,10 @@ import shutil
 import subprocess
 import sys
 import sysconfig
-from collections import Counter
+from array import array
 from itertools import pairwise
 from pathlib import Path
+from typing import NamedTuple
 
 import pytest
 from hypothesis import given, settings
@@ -28,6 +29,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
 from skinnerlab.subjects.skinnerbot import compiled_modules, tables
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
+from skinnerlab.subjects.skinnerbot.merit import merit
 
 ROOT = Path(__file__).resolve().parents[2]
 TERMS = [Term(Predicate(name, thing), tag) for name in ("SEE", "PRESS") for thing in "abc" for tag in TemporalTag]
@@ -74,20 +76,35 @@ def _registry(groups: list[set[Term]]) -> ConjunctionRegistry:
     return registry
 
 
+def _count_both(registry: ConjunctionRegistry, terms: set[Term], python: array[int], compiled: array[int]) -> None:
+    """Count one step with the Python and the compiled count, each in its own copy of the counts,
+    and check they found, numbered and counted the same."""
+    assert COMPILED is not None
+    singles = [registry.single(term) for term in terms]  # kept first, as ConjunctionRegistry.count does
+    for counts in (python, compiled):
+        counts.extend([0] * (len(registry.counts) - len(counts)))
+    parts = (registry._index, registry._rests, registry._term_ids, registry.numbers)
+    expected, expected_numbers = tables.PYTHON["count_satisfied"](terms, singles, *parts, python)
+    found, numbers = COMPILED.count_satisfied(terms, singles, *parts, compiled)
+    assert found == expected
+    assert [id(c) for c in found] == [id(c) for c in expected]  # the same objects, in the same order
+    assert numbers == expected_numbers
+    assert compiled == python
+    counted = array(tables.NUMBER, numbers)
+    assert list(counted) == [0, *(registry.numbers[c] for c in [*singles, *found])]
+
+
 @needs_compiled
 @settings(max_examples=150, deadline=None)
 @given(conjunctions, st.lists(held, min_size=1, max_size=6))
 def test_counting_a_step_is_the_same(groups: list[set[Term]], steps: list[set[Term]]) -> None:
-    assert COMPILED is not None
     registry = _registry(groups)
-    python_counts, compiled_counts = Counter(registry.satisfied_count), Counter(registry.satisfied_count)
+    python, compiled = registry.counts[:], registry.counts[:]
     for terms in steps:
-        parts = (registry._index, registry._rests, registry._term_ids)
-        expected = tables.PYTHON["count_larger"](terms, *parts, python_counts)
-        found = COMPILED.count_larger(terms, *parts, compiled_counts)
-        assert found == expected
-        assert [id(c) for c in found] == [id(c) for c in expected]  # the same objects, in the same order
-        assert list(compiled_counts.items()) == list(python_counts.items())
+        _count_both(registry, terms, python, compiled)
+    # and what the count found is what every conjunction's terms say
+    for conjunction, number in registry.numbers.items():
+        assert python[number] == sum(1 for terms in steps if conjunction.term_set <= terms)
 
 
 tables_of_counts = st.lists(
@@ -97,76 +114,125 @@ tables_of_counts = st.lists(
 )
 
 
-Table = tuple[list[Conjunction], Counter[Conjunction], Counter[Conjunction], Counter[Conjunction]]
+class Table(NamedTuple):
+    """A reinforcer's table as the passes read it: its conjunctions, their numbers and the counts."""
+
+    order: list[Conjunction]
+    numbers: dict[Conjunction, int]
+    counts: array[int]
+    baseline: array[int]
+    rewarded: array[int]
 
 
-def _counts(rows: list[tuple[set[Term], int, int, int]]) -> Table:
-    """Conjunctions with counts since a baseline and reward counts, as a reinforcer's table has them."""
-    found: dict[Conjunction, None] = {}
-    counts: Counter[Conjunction] = Counter()
-    baseline: Counter[Conjunction] = Counter()
-    rewarded: Counter[Conjunction] = Counter()
+def _table(rows: list[tuple[set[Term], int, int, int]], short: int) -> Table:
+    """Conjunctions with counts since a baseline and reward counts, as a reinforcer's table has them;
+    the baseline and reward arrays stop ``short`` numbers before the end (those read 0)."""
+    numbers: dict[Conjunction, int] = {}
+    counts, baseline, rewarded = array("q"), array("q"), array("q")
     for terms, samples, rewards, since in rows:
         c = Conjunction(sorted(terms, key=str)) if terms else NULL
-        if c in found:
+        if c in numbers:
             continue
-        found[c] = None
-        counts[c] = since + samples
-        baseline[c] = since
-        if min(rewards, samples):
-            rewarded[c] = min(rewards, samples)
-    return list(found), counts, baseline, rewarded
+        numbers[c] = len(counts)
+        counts.append(since + samples)
+        baseline.append(since)
+        rewarded.append(min(rewards, samples))
+    cut = max(0, len(counts) - short)
+    for n in range(cut, len(counts)):
+        counts[n] -= baseline[n]  # what a baseline past the end (0) means
+        rewarded[n] = 0
+    return Table(list(numbers), numbers, counts, baseline[:cut], rewarded[:cut])
 
 
 @needs_compiled
 @settings(max_examples=200, deadline=None)
-@given(tables_of_counts, st.floats(0, 1), st.floats(0, 80))
+@given(tables_of_counts, st.integers(0, 5), st.floats(0, 1), st.floats(0, 80))
 def test_the_table_statistics_are_the_same_bit_for_bit(
-    rows: list[tuple[set[Term], int, int, int]], rate_bar: float, reward_bar: float
+    rows: list[tuple[set[Term], int, int, int]], short: int, rate_bar: float, reward_bar: float
 ) -> None:
     assert COMPILED is not None
-    order, counts, baseline, rewarded = _counts(rows)
+    order, *counts = table = _table(rows, short)
     python = tables.PYTHON
-    sums = COMPILED.table_sums(order, counts, baseline, rewarded)
-    assert [x.hex() for x in sums] == [x.hex() for x in python["table_sums"](order, counts, baseline, rewarded)]
-    chosen = COMPILED.best(order, rate_bar, reward_bar, counts, baseline, rewarded)
-    assert chosen == python["best"](order, rate_bar, reward_bar, counts, baseline, rewarded)
-    scores = COMPILED.merits(order, counts, baseline, rewarded)
-    assert [x.hex() for x in scores] == [x.hex() for x in python["merits"](order, counts, baseline, rewarded)]
-    members = set(order[::2])
-    python_counter, compiled_counter = Counter(rewarded), Counter(rewarded)
-    python["count_members"](python_counter, order, members)
-    COMPILED.count_members(compiled_counter, order, members)
-    assert list(compiled_counter.items()) == list(python_counter.items())
+    sums = COMPILED.table_sums(order, *counts)
+    assert [x.hex() for x in sums] == [x.hex() for x in python["table_sums"](order, *counts)]
+    chosen = COMPILED.best(order, rate_bar, reward_bar, *counts)
+    assert chosen == python["best"](order, rate_bar, reward_bar, *counts)
+    scores = COMPILED.merits(order, *counts)
+    assert [x.hex() for x in scores] == [x.hex() for x in python["merits"](order, *counts)]
+    assert scores == [merit(r, n) if r else 0.0 for r, n in _readings(table)]  # what the arrays say
+
+
+def _readings(table: Table) -> list[tuple[int, int]]:
+    """(reward count, samples) of each conjunction of the table, read from the arrays by hand."""
+    found = []
+    for c in table.order:
+        number = table.numbers[c]
+        since = table.baseline[number] if number < len(table.baseline) else 0
+        found.append((table.rewarded[number] if number < len(table.rewarded) else 0, table.counts[number] - since))
+    return found
+
+
+@needs_compiled
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(st.integers(1, 30), max_size=40),
+    st.integers(0, 40),
+    st.lists(st.integers(1, 30), max_size=2),
+    st.lists(st.integers(0, 1), max_size=31),
+)
+def test_counting_a_reward_is_the_same(satisfied: list[int], singles: int, excluded: list[int], own: list[int]) -> None:
+    assert COMPILED is not None
+    numbers = array(tables.NUMBER, [0, *satisfied]).tobytes()
+    singles = min(singles, len(satisfied))
+    python, compiled = array("q", range(31)), array("q", range(31))
+    tables.PYTHON["count_rewarded"](python, numbers, singles, tuple(excluded), bytes(own))
+    COMPILED.count_rewarded(compiled, numbers, singles, tuple(excluded), bytes(own))
+    assert compiled == python
+    expected = array("q", range(31))
+    expected[0] += 1
+    for at, number in enumerate(satisfied, start=1):
+        in_table = number not in excluded if at <= singles else number < len(own) and own[number] == 1
+        expected[number] += in_table
+    assert python == expected
 
 
 def test_counts_too_large_for_the_compiled_arithmetic_fall_back_to_python() -> None:
     c = Conjunction((TERMS[0],))
-    counts, baseline, rewarded = Counter({c: 3 * 2**40}), Counter({c: 1}), Counter({c: 2**40})
-    assert tables.table_sums([c], counts, baseline, rewarded) == tables.PYTHON["table_sums"](
-        [c], counts, baseline, rewarded
-    )
-    assert tables.merits([c], counts, baseline, rewarded) == tables.PYTHON["merits"]([c], counts, baseline, rewarded)
-    big: Counter[Conjunction] = Counter({c: 2**70})
-    tables.count_members(big, [c], {c})
-    assert big[c] == 2**70 + 1
+    counts = ({NULL: 0, c: 1}, array("q", [0, 3 * 2**40]), array("q", [0, 1]), array("q", [0, 2**40]))
+    assert tables.table_sums([c], *counts) == tables.PYTHON["table_sums"]([c], *counts)
+    assert tables.merits([c], *counts) == tables.PYTHON["merits"]([c], *counts)
+    assert tables.best([c], 0.3, 1.0, *counts) == [c]
+    for count in (tables.count_rewarded, tables.PYTHON["count_rewarded"]):
+        full = array("q", [2**63 - 1])
+        with pytest.raises(OverflowError):
+            count(full, bytes(4), 0, (), b"")
+        assert full[0] == 2**63 - 1
 
 
 @needs_compiled
 def test_wrong_arguments_are_type_errors_not_crashes() -> None:
     assert COMPILED is not None
+    counts = array("q", [0])
     with pytest.raises(TypeError):
-        COMPILED.count_larger([], {}, {}, {}, Counter())
+        COMPILED.count_satisfied(set(), [], {}, {}, {}, {}, counts, None)
+    with pytest.raises(TypeError, match="set"):
+        COMPILED.count_satisfied([], [], {}, {}, {}, {}, counts)
+    with pytest.raises(TypeError, match="array"):
+        COMPILED.count_satisfied(set(), [], {}, {}, {}, {}, array("i", [0]))
+    with pytest.raises(TypeError, match="array"):
+        COMPILED.table_sums([], {}, [0], counts, counts)
     with pytest.raises(TypeError):
-        COMPILED.table_sums([], [], {}, {})
-    with pytest.raises(TypeError):
-        COMPILED.best((), 0.0, 0.0, {}, {}, {})
+        COMPILED.best((), 0.0, 0.0, {}, counts, counts, counts)
     with pytest.raises(ValueError, match="one length"):
-        COMPILED.count_larger({TERMS[0]}, {TERMS[0]: [NULL]}, {TERMS[0]: []}, {}, Counter())
+        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [NULL]}, {TERMS[0]: []}, {}, {}, counts)
     with pytest.raises(TypeError, match="uint32"):
-        COMPILED.count_larger({TERMS[0]}, {TERMS[0]: [NULL]}, {TERMS[0]: [b"abc"]}, {}, Counter())
+        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [NULL]}, {TERMS[0]: [b"abc"]}, {}, {}, counts)
+    with pytest.raises(KeyError):
+        COMPILED.count_satisfied(set(), [Conjunction((TERMS[0],))], {}, {}, {}, {}, counts)
+    with pytest.raises(IndexError):
+        COMPILED.count_rewarded(array("q"), bytes(8), 1, (), b"")
     with pytest.raises(ZeroDivisionError):
-        COMPILED.table_sums([NULL], Counter(), Counter(), Counter({NULL: 1}))
+        COMPILED.table_sums([NULL], {NULL: 0}, counts, counts, array("q", [1]))
 
 
 @pytest.mark.parametrize("python", ["tables", "everything"])
@@ -199,15 +265,12 @@ def test_the_pinned_run_is_the_same_in_python(python: str, tmp_path: Path) -> No
 @needs_compiled
 def test_counting_with_more_terms_than_the_bitset_on_the_stack() -> None:
     """Past 2,048 numbered terms the compiled count keeps its bitset on the heap: the same results."""
-    assert COMPILED is not None
     many = [Term(Predicate("SEE", f"x{i}")) for i in range(2_200)]
     registry = ConjunctionRegistry()
     for first, second in pairwise(many):
         registry.add(Conjunction((first, second)))
     held = set(many[2_000:2_150]) | set(many[:3])
-    parts = (registry._index, registry._rests, registry._term_ids)
-    python_counts, compiled_counts = Counter(registry.satisfied_count), Counter(registry.satisfied_count)
-    expected = tables.PYTHON["count_larger"](held, *parts, python_counts)
-    assert len(registry._term_ids) > 2_048 and len(expected) > 100
-    assert COMPILED.count_larger(held, *parts, compiled_counts) == expected
-    assert compiled_counts == python_counts
+    python, compiled = registry.counts[:], registry.counts[:]
+    assert len(registry._term_ids) > 2_048
+    _count_both(registry, held, python, compiled)
+    assert sum(python) > 100

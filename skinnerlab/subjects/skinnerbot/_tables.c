@@ -7,8 +7,9 @@
  * for bit the same with or without this module (docs/model.md, "Speed"). Compiled with
  * -ffp-contract=off so that no compiler fuses a product and a sum.
  *
- * Counts are Python ints held in dicts (Counters), incremented exactly whatever their size; where a
- * count is read into C arithmetic, one beyond 2**31 (or a sum beyond 2**53) raises OverflowError
+ * Counts are int64 arrays (array('q')) indexed by conjunction number; a number past an array's end
+ * reads 0, as in the Python. Counting past 2**63 - 1 raises OverflowError, as the arrays do; where
+ * a count is read into C arithmetic, one beyond 2**31 (or a sum beyond 2**53) raises OverflowError
  * before anything is changed, and tables.py then uses the Python.
  */
 #define PY_SSIZE_T_CLEAN
@@ -19,54 +20,70 @@
 #define LIMIT (1LL << 31)
 #define EXACT (1LL << 53)
 
-/* The int at mapping[key], 0 when the key is absent (a Counter's reading); -1 and an error set on failure. */
-static int value_of(PyObject *mapping, PyObject *key, long long *out)
+/* An array('q') of counts as a C array: `view` holds it until released; -1 and a TypeError if it is not one. */
+static int counts_of(PyObject *object, Py_buffer *view, int writable, const char *name)
 {
-    PyObject *found = PyDict_GetItemWithError(mapping, key); /* borrowed */
-    if (found == NULL) {
-        if (PyErr_Occurred()) {
-            return -1;
+    if (PyObject_GetBuffer(object, view, PyBUF_FORMAT | PyBUF_ND | (writable ? PyBUF_WRITABLE : 0)) < 0) {
+        if (PyErr_ExceptionMatches(PyExc_TypeError)) {
+            PyErr_Format(PyExc_TypeError, "%s must be an array('q') of counts, not %.100s", name, Py_TYPE(object)->tp_name);
         }
-        *out = 0;
-        return 0;
-    }
-    long long value = PyLong_AsLongLong(found);
-    if (value == -1 && PyErr_Occurred()) {
         return -1;
     }
+    if (view->ndim != 1 || view->itemsize != 8 || view->format == NULL || strcmp(view->format, "q") != 0) {
+        PyBuffer_Release(view);
+        PyErr_Format(PyExc_TypeError, "%s must be an array('q') of counts", name);
+        return -1;
+    }
+    return 0;
+}
+
+/* counts[number], 0 past the end. */
+static inline int64_t at(const Py_buffer *counts, Py_ssize_t number)
+{
+    return number < counts->len / 8 ? ((const int64_t *)counts->buf)[number] : 0;
+}
+
+/* A count read into C arithmetic: -1 and an OverflowError if it is too large for it to be exact. */
+static int exact(int64_t value)
+{
     if (value > LIMIT || value < -LIMIT) {
         PyErr_SetString(PyExc_OverflowError, "a count beyond what the compiled tables take exactly");
         return -1;
     }
-    *out = value;
     return 0;
 }
 
-/* counter[key] += 1, as Counter.update does (exact for any int). */
-static int increment(PyObject *counter, PyObject *key, PyObject *one)
+/* counts[number] += 1; -1 and an error if the number is past the end or the count would overflow. */
+static int increment(Py_buffer *counts, Py_ssize_t number)
 {
-    PyObject *found = PyDict_GetItemWithError(counter, key); /* borrowed */
-    if (found == NULL && PyErr_Occurred()) {
+    if (number < 0 || number >= counts->len / 8) {
+        PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of its counts");
         return -1;
     }
-    PyObject *next = found == NULL ? Py_NewRef(one) : PyNumber_Add(found, one);
-    if (next == NULL) {
+    int64_t *count = (int64_t *)counts->buf + number;
+    if (*count == INT64_MAX) {
+        PyErr_SetString(PyExc_OverflowError, "a count past 2**63 - 1");
         return -1;
     }
-    int failed = PyDict_SetItem(counter, key, next);
-    Py_DECREF(next);
-    return failed;
+    *count += 1;
+    return 0;
 }
 
-static int check_dicts(PyObject *const *args, Py_ssize_t from, Py_ssize_t to)
+/* The number at mapping[key], a KeyError if it has none; -1 and an error set on failure. */
+static Py_ssize_t number_of(PyObject *numbers, PyObject *key)
 {
-    for (Py_ssize_t i = from; i < to; i++) {
-        if (!PyDict_Check(args[i])) {
-            PyErr_Format(PyExc_TypeError, "argument %zd must be a dict", i + 1);
-            return -1;
+    PyObject *found = PyDict_GetItemWithError(numbers, key); /* borrowed */
+    if (found == NULL) {
+        if (!PyErr_Occurred()) {
+            PyErr_SetObject(PyExc_KeyError, key);
         }
+        return -1;
     }
-    return 0;
+    Py_ssize_t number = PyLong_AsSsize_t(found);
+    if (number < 0 && !PyErr_Occurred()) {
+        PyErr_SetString(PyExc_ValueError, "a conjunction's number is negative");
+    }
+    return number < 0 ? -1 : number;
 }
 
 /* The checks each function makes of its arguments: how many, a list at `list_at` (none if -1), and
@@ -82,14 +99,54 @@ static int check_arguments(const char *name, PyObject *const *args, Py_ssize_t n
         PyErr_Format(PyExc_TypeError, "%s: argument %zd must be a list", name, list_at + 1);
         return -1;
     }
-    return check_dicts(args, dicts_from, dicts_to);
+    for (Py_ssize_t i = dicts_from; i < dicts_to; i++) {
+        if (!PyDict_Check(args[i])) {
+            PyErr_Format(PyExc_TypeError, "%s: argument %zd must be a dict", name, i + 1);
+            return -1;
+        }
+    }
+    return 0;
 }
 
-PyDoc_STRVAR(count_larger_doc,
-             "count_larger(terms, index, rests, term_ids, counts) -> list\n\n"
-             "The conjunctions of index[term] for each term of `terms` whose other terms all held, in "
-             "that order; each is counted once in `counts`. rests[term] holds, in step with index[term], "
-             "each conjunction's other terms as their numbers in `term_ids` (uint32, native order).");
+/* A growing list of uint32 numbers, kept in C until it becomes bytes. */
+typedef struct {
+    uint32_t *items;
+    Py_ssize_t size, capacity;
+    uint32_t on_stack[256];
+} Numbers;
+
+static int append_number(Numbers *numbers, Py_ssize_t number)
+{
+    if (number > UINT32_MAX) {
+        PyErr_SetString(PyExc_OverflowError, "a conjunction's number past 2**32 - 1");
+        return -1;
+    }
+    if (numbers->size == numbers->capacity) {
+        Py_ssize_t capacity = numbers->capacity * 2;
+        uint32_t *grown = numbers->items == numbers->on_stack ? PyMem_Malloc(capacity * sizeof(uint32_t))
+                                                              : PyMem_Realloc(numbers->items, capacity * sizeof(uint32_t));
+        if (grown == NULL) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        if (numbers->items == numbers->on_stack) {
+            memcpy(grown, numbers->on_stack, numbers->size * sizeof(uint32_t));
+        }
+        numbers->items = grown;
+        numbers->capacity = capacity;
+    }
+    numbers->items[numbers->size++] = (uint32_t)number;
+    return 0;
+}
+
+PyDoc_STRVAR(count_satisfied_doc,
+             "count_satisfied(terms, singles, index, rests, term_ids, numbers, counts) -> (list, bytes)\n\n"
+             "Count one step at which exactly the set `terms` held, in the array('q') `counts`: number 0 "
+             "(the null conjunction), each of the list `singles` (by its number in `numbers`), and each "
+             "conjunction of index[term], for each term of `terms`, whose other terms all held. Returns "
+             "those larger conjunctions, in that order, and the numbers counted as uint32s (native order). "
+             "rests[term] holds, in step with index[term], each conjunction's number and then its other "
+             "terms' numbers in `term_ids` (uint32s).");
 
 /* Whether every term numbered in `rest` (uint32s) is marked in `held` (words of bits). */
 static int all_held(const char *rest, Py_ssize_t length, const uint64_t *held, size_t words)
@@ -104,35 +161,19 @@ static int all_held(const char *rest, Py_ssize_t length, const uint64_t *held, s
     return 1;
 }
 
-static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+/* Marks in `held` the number in `term_ids` of each of `terms`; -1 and an error set on failure. */
+static int mark_held(PyObject *terms, PyObject *term_ids, uint64_t *held, size_t words)
 {
-    if (check_arguments("count_larger", args, nargs, 5, -1, 1, 5) < 0) {
-        return NULL;
-    }
-    PyObject *terms = args[0], *index = args[1], *rests = args[2], *term_ids = args[3], *counts = args[4];
-    if (!PyAnySet_Check(terms)) {
-        PyErr_SetString(PyExc_TypeError, "terms must be a set");
-        return NULL;
-    }
-    /* the terms that held, as bits by their numbers */
-    size_t words = (size_t)PyDict_GET_SIZE(term_ids) / 64 + 1;
-    uint64_t on_stack[32];
-    uint64_t *held = words <= 32 ? on_stack : PyMem_Calloc(words, sizeof(uint64_t));
-    if (held == NULL) {
-        return PyErr_NoMemory();
-    }
-    memset(held, 0, words * sizeof(uint64_t));
-    PyObject *found = NULL, *term;
-    PyObject *iterator = PyObject_GetIter(terms);
+    PyObject *term, *iterator = PyObject_GetIter(terms);
     if (iterator == NULL) {
-        goto failed;
+        return -1;
     }
     while ((term = PyIter_Next(iterator)) != NULL) {
         PyObject *number = PyDict_GetItemWithError(term_ids, term); /* borrowed */
         Py_DECREF(term);
         if (number == NULL) {
             if (PyErr_Occurred()) {
-                goto failed;
+                break;
             }
             continue; /* in no conjunction's rest */
         }
@@ -141,18 +182,22 @@ static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_
             if (!PyErr_Occurred()) {
                 PyErr_SetString(PyExc_ValueError, "a term's number is out of range");
             }
-            goto failed;
+            break;
         }
         held[id >> 6] |= (uint64_t)1 << (id & 63);
     }
-    if (PyErr_Occurred()) {
-        goto failed;
-    }
     Py_DECREF(iterator);
-    found = PyList_New(0);
-    iterator = found == NULL ? NULL : PyObject_GetIter(terms);
+    return PyErr_Occurred() ? -1 : 0;
+}
+
+/* Appends to `found` each conjunction of index[term], for each of `terms`, whose rest all held,
+   counting it and noting its number; -1 and an error set on failure. */
+static int find_larger(PyObject *terms, PyObject *index, PyObject *rests, const uint64_t *held, size_t words,
+                       PyObject *found, Py_buffer *counts, Numbers *satisfied)
+{
+    PyObject *term, *iterator = PyObject_GetIter(terms);
     if (iterator == NULL) {
-        goto failed;
+        return -1;
     }
     while ((term = PyIter_Next(iterator)) != NULL) {
         PyObject *bucket = PyDict_GetItemWithError(index, term); /* borrowed */
@@ -160,97 +205,224 @@ static PyObject *count_larger(PyObject *module, PyObject *const *args, Py_ssize_
         Py_DECREF(term); /* the set holds it, and nothing here changes the set */
         if (bucket == NULL || rest == NULL) {
             if (PyErr_Occurred()) {
-                goto failed;
+                break;
             }
             if (bucket != NULL) {
                 PyErr_SetString(PyExc_ValueError, "a bucket of the index has no rests");
-                goto failed;
+                break;
             }
             continue;
         }
         if (!PyList_Check(bucket) || !PyList_Check(rest) || PyList_GET_SIZE(bucket) != PyList_GET_SIZE(rest)) {
             PyErr_SetString(PyExc_ValueError, "a bucket and its rests must be lists of one length");
-            goto failed;
+            break;
         }
         Py_ssize_t size = PyList_GET_SIZE(bucket);
         for (Py_ssize_t i = 0; i < size; i++) {
             PyObject *others = PyList_GET_ITEM(rest, i);
-            if (!PyBytes_Check(others) || PyBytes_GET_SIZE(others) % 4 != 0) {
-                PyErr_SetString(PyExc_TypeError, "a rest must be bytes of uint32 term numbers");
+            if (!PyBytes_Check(others) || PyBytes_GET_SIZE(others) < 4 || PyBytes_GET_SIZE(others) % 4 != 0) {
+                PyErr_SetString(PyExc_TypeError, "a rest must be bytes of uint32 numbers, the conjunction's first");
                 goto failed;
             }
-            if (all_held(PyBytes_AS_STRING(others), PyBytes_GET_SIZE(others), held, words) &&
-                PyList_Append(found, PyList_GET_ITEM(bucket, i)) < 0) {
+            const char *numbers = PyBytes_AS_STRING(others);
+            if (!all_held(numbers + 4, PyBytes_GET_SIZE(others) - 4, held, words)) {
+                continue;
+            }
+            uint32_t number;
+            memcpy(&number, numbers, 4);
+            if (PyList_Append(found, PyList_GET_ITEM(bucket, i)) < 0 || increment(counts, number) < 0 ||
+                append_number(satisfied, number) < 0) {
                 goto failed;
             }
         }
     }
-    if (PyErr_Occurred()) {
-        goto failed;
-    }
-    Py_CLEAR(iterator);
-    PyObject *one = PyLong_FromLong(1);
-    if (one == NULL) {
-        goto failed;
-    }
-    Py_ssize_t size = PyList_GET_SIZE(found);
-    for (Py_ssize_t i = 0; i < size; i++) {
-        if (increment(counts, PyList_GET_ITEM(found, i), one) < 0) {
-            Py_DECREF(one);
-            goto failed;
-        }
-    }
-    Py_DECREF(one);
-    if (held != on_stack) {
-        PyMem_Free(held);
-    }
-    return found;
 failed:
-    Py_XDECREF(iterator);
-    Py_XDECREF(found);
-    if (held != on_stack) {
-        PyMem_Free(held);
-    }
-    return NULL;
+    Py_DECREF(iterator);
+    return PyErr_Occurred() ? -1 : 0;
 }
 
-PyDoc_STRVAR(count_members_doc,
-             "count_members(counter, items, members) -> None\n\n"
-             "counter[item] += 1 for each of the list `items` that is in the set `members`, in order.");
-
-static PyObject *count_members(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *count_satisfied(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("count_members", args, nargs, 3, 1, 0, 1) < 0) {
+    if (check_arguments("count_satisfied", args, nargs, 7, 1, 2, 6) < 0) {
         return NULL;
     }
-    PyObject *counter = args[0], *items = args[1], *members = args[2];
-    if (!PyAnySet_Check(members)) {
-        PyErr_SetString(PyExc_TypeError, "members must be a set");
+    PyObject *terms = args[0], *singles = args[1], *index = args[2], *rests = args[3], *term_ids = args[4];
+    PyObject *numbers = args[5];
+    if (!PyAnySet_Check(terms)) {
+        PyErr_SetString(PyExc_TypeError, "terms must be a set");
         return NULL;
     }
-    PyObject *one = PyLong_FromLong(1);
-    if (one == NULL) {
+    Py_buffer counts;
+    if (counts_of(args[6], &counts, 1, "counts") < 0) {
         return NULL;
     }
-    Py_ssize_t size = PyList_GET_SIZE(items);
+    Numbers satisfied = {.items = NULL, .size = 0, .capacity = 256};
+    satisfied.items = satisfied.on_stack;
+    PyObject *found = NULL, *result = NULL;
+    /* the terms that held, as bits by their numbers */
+    size_t words = (size_t)PyDict_GET_SIZE(term_ids) / 64 + 1;
+    uint64_t on_stack[32];
+    uint64_t *held = words <= 32 ? on_stack : PyMem_Calloc(words, sizeof(uint64_t));
+    if (held == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    memset(held, 0, words * sizeof(uint64_t));
+    if (increment(&counts, 0) < 0 || append_number(&satisfied, 0) < 0) {
+        goto done;
+    }
+    Py_ssize_t size = PyList_GET_SIZE(singles);
     for (Py_ssize_t i = 0; i < size; i++) {
-        PyObject *item = PyList_GET_ITEM(items, i);
-        int member = PySet_Contains(members, item);
-        if (member < 0 || (member && increment(counter, item, one) < 0)) {
-            Py_DECREF(one);
+        Py_ssize_t number = number_of(numbers, PyList_GET_ITEM(singles, i));
+        if (number < 0 || increment(&counts, number) < 0 || append_number(&satisfied, number) < 0) {
+            goto done;
+        }
+    }
+    found = PyList_New(0);
+    if (found == NULL || mark_held(terms, term_ids, held, words) < 0 ||
+        find_larger(terms, index, rests, held, words, found, &counts, &satisfied) < 0) {
+        goto done;
+    }
+    PyObject *bytes = PyBytes_FromStringAndSize((const char *)satisfied.items, satisfied.size * 4);
+    if (bytes != NULL) {
+        result = PyTuple_Pack(2, found, bytes);
+        Py_DECREF(bytes);
+    }
+done:
+    Py_XDECREF(found);
+    if (held != NULL && held != on_stack) {
+        PyMem_Free(held);
+    }
+    if (satisfied.items != satisfied.on_stack) {
+        PyMem_Free(satisfied.items);
+    }
+    PyBuffer_Release(&counts);
+    return result;
+}
+
+PyDoc_STRVAR(count_rewarded_doc,
+             "count_rewarded(rewarded, satisfied, singles, excluded, own) -> None\n\n"
+             "One more in the array('q') `rewarded` at number 0 and at each number of `satisfied` "
+             "(uint32 bytes, as count_satisfied returns) in the table: the first `singles` after the null "
+             "conjunction's unless one of the sequence `excluded`, the rest where the bytes `own` are "
+             "non-zero at that number.");
+
+static PyObject *count_rewarded(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("count_rewarded", args, nargs, 5, -1, 0, 0) < 0) {
+        return NULL;
+    }
+    if (!PyBytes_Check(args[1]) || PyBytes_GET_SIZE(args[1]) % 4 != 0) {
+        PyErr_SetString(PyExc_TypeError, "satisfied must be bytes of uint32 numbers");
+        return NULL;
+    }
+    Py_ssize_t singles = PyLong_AsSsize_t(args[2]);
+    if (singles == -1 && PyErr_Occurred()) {
+        return NULL;
+    }
+    const char *satisfied = PyBytes_AS_STRING(args[1]);
+    Py_ssize_t size = PyBytes_GET_SIZE(args[1]) / 4;
+    PyObject *excluded = PySequence_Fast(args[3], "excluded must be a sequence of numbers");
+    if (excluded == NULL) {
+        return NULL;
+    }
+    Py_ssize_t left_out[8], excluded_size = PySequence_Fast_GET_SIZE(excluded);
+    if (excluded_size > 8) {
+        Py_DECREF(excluded);
+        PyErr_SetString(PyExc_ValueError, "a table excludes at most 8 terms");
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < excluded_size; i++) {
+        left_out[i] = PyLong_AsSsize_t(PySequence_Fast_GET_ITEM(excluded, i));
+        if (left_out[i] == -1 && PyErr_Occurred()) {
+            Py_DECREF(excluded);
             return NULL;
         }
     }
-    Py_DECREF(one);
+    Py_DECREF(excluded);
+    Py_buffer rewarded, own;
+    if (counts_of(args[0], &rewarded, 1, "rewarded") < 0) {
+        return NULL;
+    }
+    if (PyObject_GetBuffer(args[4], &own, PyBUF_SIMPLE) < 0) {
+        PyBuffer_Release(&rewarded);
+        return NULL;
+    }
+    int failed = increment(&rewarded, 0);
+    for (Py_ssize_t at = 1; at < size && !failed; at++) {
+        uint32_t number;
+        memcpy(&number, satisfied + 4 * at, 4);
+        int counted;
+        if (at <= singles) {
+            counted = 1;
+            for (Py_ssize_t i = 0; i < excluded_size; i++) {
+                counted &= left_out[i] != (Py_ssize_t)number;
+            }
+        } else {
+            counted = (Py_ssize_t)number < own.len && ((const char *)own.buf)[number] != 0;
+        }
+        failed = counted ? increment(&rewarded, number) : 0;
+    }
+    PyBuffer_Release(&own);
+    PyBuffer_Release(&rewarded);
+    if (failed) {
+        return NULL;
+    }
     Py_RETURN_NONE;
 }
 
-/* r and n - baseline of one conjunction; -1 and an error set on failure. */
-static int reward_and_samples(PyObject *c, PyObject *counts, PyObject *baseline, PyObject *rewarded, long long *r,
-                              long long *n)
+/* The counts a reader reads: satisfied, baseline, reward; released together. */
+typedef struct {
+    Py_buffer counts, baseline, rewarded;
+} Table;
+
+static int table_of(PyObject *const *args, Table *table)
 {
-    long long count, since;
-    if (value_of(rewarded, c, r) < 0 || value_of(counts, c, &count) < 0 || value_of(baseline, c, &since) < 0) {
+    if (counts_of(args[0], &table->counts, 0, "counts") < 0) {
+        return -1;
+    }
+    if (counts_of(args[1], &table->baseline, 0, "baseline") < 0) {
+        PyBuffer_Release(&table->counts);
+        return -1;
+    }
+    if (counts_of(args[2], &table->rewarded, 0, "rewarded") < 0) {
+        PyBuffer_Release(&table->counts);
+        PyBuffer_Release(&table->baseline);
+        return -1;
+    }
+    return 0;
+}
+
+static void release(Table *table)
+{
+    PyBuffer_Release(&table->counts);
+    PyBuffer_Release(&table->baseline);
+    PyBuffer_Release(&table->rewarded);
+}
+
+/* The reward count r of conjunction `c`, and (if `samples`) n = counts - baseline; -1 and an error
+   set on failure: a conjunction with no number, a number past the counts' end, a count too large. */
+static int reward_and_samples(PyObject *c, PyObject *numbers, const Table *table, int samples, int64_t *r,
+                              int64_t *n)
+{
+    Py_ssize_t number = number_of(numbers, c);
+    if (number < 0) {
+        return -1;
+    }
+    *r = at(&table->rewarded, number);
+    if (exact(*r) < 0) {
+        return -1;
+    }
+    *n = 0;
+    if (!samples) {
+        return 0;
+    }
+    if (number >= table->counts.len / 8) {
+        PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of its counts");
+        return -1;
+    }
+    int64_t count = ((const int64_t *)table->counts.buf)[number], since = at(&table->baseline, number);
+    if (exact(count) < 0 || exact(since) < 0) {
         return -1;
     }
     *n = count - since;
@@ -258,42 +430,39 @@ static int reward_and_samples(PyObject *c, PyObject *counts, PyObject *baseline,
 }
 
 PyDoc_STRVAR(table_sums_doc,
-             "table_sums(conjunctions, counts, baseline, rewarded) -> list\n\n"
+             "table_sums(conjunctions, numbers, counts, baseline, rewarded) -> list\n\n"
              "[sum of rates, sum of squared rates, sum of reward counts, sum of squared counts] over the "
-             "conjunctions ever rewarded, in the iterable's order; a rate is r / (counts - baseline).");
+             "conjunctions ever rewarded, in the iterable's order; a rate is r / (counts - baseline), each "
+             "read at the conjunction's number in `numbers`.");
 
 static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("table_sums", args, nargs, 4, -1, 1, 4) < 0) {
+    if (check_arguments("table_sums", args, nargs, 5, -1, 1, 2) < 0) {
         return NULL;
     }
-    PyObject *counts = args[1], *baseline = args[2], *rewarded = args[3];
-    PyObject *iterator = PyObject_GetIter(args[0]);
-    if (iterator == NULL) {
+    Table table;
+    if (table_of(args + 2, &table) < 0) {
         return NULL;
     }
+    PyObject *numbers = args[1], *c, *iterator = PyObject_GetIter(args[0]);
     double rates = 0.0, squares = 0.0;
-    long long total = 0, total_squares = 0;
-    PyObject *c;
-    while ((c = PyIter_Next(iterator)) != NULL) {
-        long long r, count = 0, since = 0;
-        int failed = value_of(rewarded, c, &r);
+    int64_t total = 0, total_squares = 0;
+    while (iterator != NULL && (c = PyIter_Next(iterator)) != NULL) {
+        int64_t r, n;
+        int failed = reward_and_samples(c, numbers, &table, 0, &r, &n);
         if (failed == 0 && r != 0) { /* one never rewarded adds nothing: its samples are not read */
-            failed = value_of(counts, c, &count) < 0 || value_of(baseline, c, &since) < 0 ? -1 : 0;
+            failed = reward_and_samples(c, numbers, &table, 1, &r, &n);
         }
-        long long n = count - since;
         Py_DECREF(c);
         if (failed < 0) {
-            Py_DECREF(iterator);
-            return NULL;
+            break;
         }
         if (r == 0) {
             continue;
         }
         if (n == 0) {
-            Py_DECREF(iterator);
             PyErr_SetString(PyExc_ZeroDivisionError, "division by zero");
-            return NULL;
+            break;
         }
         double rate = (double)r / (double)n;
         rates += rate;
@@ -301,12 +470,12 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
         total += r;
         total_squares += r * r;
         if (total_squares > EXACT) {
-            Py_DECREF(iterator);
             PyErr_SetString(PyExc_OverflowError, "a sum beyond what the compiled tables take exactly");
-            return NULL;
+            break;
         }
     }
-    Py_DECREF(iterator);
+    Py_XDECREF(iterator);
+    release(&table);
     if (PyErr_Occurred()) {
         return NULL;
     }
@@ -314,62 +483,66 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
 }
 
 PyDoc_STRVAR(best_doc,
-             "best(conjunctions, rate_bar, reward_bar, counts, baseline, rewarded) -> list\n\n"
+             "best(conjunctions, rate_bar, reward_bar, numbers, counts, baseline, rewarded) -> list\n\n"
              "Those of the list `conjunctions` whose reward rate (0.0 if never satisfied) reaches "
              "rate_bar or whose reward count reaches reward_bar, in order.");
 
 static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("best", args, nargs, 6, 0, 3, 6) < 0) {
+    if (check_arguments("best", args, nargs, 7, 0, 3, 4) < 0) {
         return NULL;
     }
     double rate_bar = PyFloat_AsDouble(args[1]), reward_bar = PyFloat_AsDouble(args[2]);
     if (PyErr_Occurred()) {
         return NULL;
     }
-    PyObject *conjunctions = args[0], *counts = args[3], *baseline = args[4], *rewarded = args[5];
-    PyObject *found = PyList_New(0);
-    if (found == NULL) {
+    Table table;
+    if (table_of(args + 4, &table) < 0) {
         return NULL;
     }
+    PyObject *conjunctions = args[0], *numbers = args[3];
+    PyObject *found = PyList_New(0);
     Py_ssize_t size = PyList_GET_SIZE(conjunctions);
-    for (Py_ssize_t i = 0; i < size; i++) {
+    for (Py_ssize_t i = 0; i < size && found != NULL; i++) {
         PyObject *c = PyList_GET_ITEM(conjunctions, i);
-        long long r, n;
-        if (reward_and_samples(c, counts, baseline, rewarded, &r, &n) < 0) {
-            Py_DECREF(found);
-            return NULL;
+        int64_t r, n;
+        if (reward_and_samples(c, numbers, &table, 1, &r, &n) < 0) {
+            Py_CLEAR(found);
+            break;
         }
         double rate = n > 0 ? (double)r / (double)n : 0.0;
         if ((rate >= rate_bar || (double)r >= reward_bar) && PyList_Append(found, c) < 0) {
-            Py_DECREF(found);
-            return NULL;
+            Py_CLEAR(found);
         }
     }
+    release(&table);
     return found;
 }
 
 PyDoc_STRVAR(merits_doc,
-             "merits(conjunctions, counts, baseline, rewarded) -> list\n\n"
+             "merits(conjunctions, numbers, counts, baseline, rewarded) -> list\n\n"
              "The merit M(r, n) = r/n * max(0.2, 1 - 1.175/n) of each of the list `conjunctions`, "
              "0.0 for one never rewarded (merit.merit, Figure 2).");
 
 static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("merits", args, nargs, 4, 0, 1, 4) < 0) {
+    if (check_arguments("merits", args, nargs, 5, 0, 1, 2) < 0) {
         return NULL;
     }
-    PyObject *conjunctions = args[0], *counts = args[1], *baseline = args[2], *rewarded = args[3];
+    Table table;
+    if (table_of(args + 2, &table) < 0) {
+        return NULL;
+    }
+    PyObject *conjunctions = args[0], *numbers = args[1];
     Py_ssize_t size = PyList_GET_SIZE(conjunctions);
     PyObject *scores = PyList_New(size);
-    if (scores == NULL) {
-        return NULL;
-    }
-    for (Py_ssize_t i = 0; i < size; i++) {
-        long long r, n;
-        if (reward_and_samples(PyList_GET_ITEM(conjunctions, i), counts, baseline, rewarded, &r, &n) < 0) {
-            Py_DECREF(scores);
-            return NULL;
+    for (Py_ssize_t i = 0; i < size && scores != NULL; i++) {
+        int64_t r, n;
+        PyObject *c = PyList_GET_ITEM(conjunctions, i);
+        if (reward_and_samples(c, numbers, &table, 0, &r, &n) < 0 ||
+            (r != 0 && reward_and_samples(c, numbers, &table, 1, &r, &n) < 0)) {
+            Py_CLEAR(scores);
+            break;
         }
         double score = 0.0;
         if (r != 0 && n > 0) {
@@ -378,17 +551,18 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
         }
         PyObject *value = PyFloat_FromDouble(score);
         if (value == NULL) {
-            Py_DECREF(scores);
-            return NULL;
+            Py_CLEAR(scores);
+            break;
         }
         PyList_SET_ITEM(scores, i, value);
     }
+    release(&table);
     return scores;
 }
 
 static PyMethodDef methods[] = {
-    {"count_larger", (PyCFunction)(void (*)(void))count_larger, METH_FASTCALL, count_larger_doc},
-    {"count_members", (PyCFunction)(void (*)(void))count_members, METH_FASTCALL, count_members_doc},
+    {"count_satisfied", (PyCFunction)(void (*)(void))count_satisfied, METH_FASTCALL, count_satisfied_doc},
+    {"count_rewarded", (PyCFunction)(void (*)(void))count_rewarded, METH_FASTCALL, count_rewarded_doc},
     {"table_sums", (PyCFunction)(void (*)(void))table_sums, METH_FASTCALL, table_sums_doc},
     {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},
     {"merits", (PyCFunction)(void (*)(void))merits, METH_FASTCALL, merits_doc},

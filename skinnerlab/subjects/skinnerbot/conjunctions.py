@@ -2,30 +2,26 @@
 
 One registry for every reinforcer: each step the terms that held at the previous step are found
 in working memory, and every kept conjunction all of whose terms are among them is *satisfied*
-and counted once. Conjunctions are indexed by one of their terms, so a step only tests the
-conjunctions whose key term held (the hot path, compiled where it can be: :mod:`.tables`;
-docs/model.md, "Speed"). A reinforcer's own table reads
-these global counts from the step it was acquired or last reset (see :mod:`.reinforcer`).
+and counted once. Each kept conjunction has a number, its place in the counts (an integer array;
+the null conjunction is 0), and conjunctions are indexed by one of their terms, so a step only
+tests the conjunctions whose key term held (the hot path, compiled where it can be: :mod:`.tables`;
+docs/model.md, "Speed"). A reinforcer's own table reads these global counts from the step it was
+acquired or last reset (see :mod:`.reinforcer`).
 """
 
 from __future__ import annotations
 
 from array import array
-from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator, MutableMapping
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import TemporalTag, Term
-from skinnerlab.subjects.skinnerbot.tables import count_larger
+from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied
 
-__all__ = ["NULL", "ConjunctionRegistry", "term_order"]
+__all__ = ["NULL", "ConjunctionRegistry", "Counts", "term_order"]
 
 #: The null conjunction: satisfied at every step; its reward rate is the reinforcer's base rate.
 NULL = Conjunction(())
-
-
-#: The array type code of an unsigned 32-bit int here (the compiled count reads rests as uint32s).
-_UINT32 = next(code for code in "IL" if array(code).itemsize == 4)
 
 _TAG_RANK = {TemporalTag.PAST: 0, TemporalTag.PREV: 1, TemporalTag.NOW: 2, TemporalTag.FUT: 3}
 
@@ -41,27 +37,79 @@ def term_order(term: Term) -> tuple[int, str]:
     return found
 
 
+class Counts(MutableMapping[Conjunction, int]):
+    """Counts kept by conjunction number, read and written by conjunction, as a ``Counter`` is: a
+    conjunction not counted reads 0, and only non-zero counts are listed (for tests and inspection;
+    the learner's passes read the arrays)."""
+
+    def __init__(self, numbers: dict[Conjunction, int], values: array[int]) -> None:
+        self._numbers = numbers
+        self._values = values
+
+    def __getitem__(self, conjunction: Conjunction) -> int:
+        number = self._numbers.get(conjunction)
+        values = self._values
+        return values[number] if number is not None and number < len(values) else 0
+
+    def __setitem__(self, conjunction: Conjunction, value: int) -> None:
+        number = self._numbers[conjunction]  # only a kept conjunction has a place
+        values = self._values
+        if number >= len(values):
+            values.frombytes(bytes(values.itemsize * (number + 1 - len(values))))
+        values[number] = value
+
+    def __delitem__(self, conjunction: Conjunction) -> None:
+        self[conjunction] = 0
+
+    def __iter__(self) -> Iterator[Conjunction]:
+        values = self._values
+        return (c for c, number in self._numbers.items() if number < len(values) and values[number])
+
+    def __len__(self) -> int:
+        return sum(1 for _ in self)
+
+
 class ConjunctionRegistry:
-    """Every conjunction the learner keeps, with the number of steps each has been satisfied."""
+    """Every conjunction the learner keeps, numbered, with the number of steps each has been satisfied."""
 
     def __init__(self) -> None:
-        self.satisfied_count: Counter[Conjunction] = Counter({NULL: 0})
+        #: each kept conjunction's number: its place in the counts, in the order they were kept
+        self.numbers: dict[Conjunction, int] = {NULL: 0}
+        #: how often each has been satisfied, by number
+        self.counts: array[int] = array(COUNT, [0])
+        #: the numbers of the conjunctions satisfied at the last count (uint32s: null, singles, larger)
+        self.satisfied: bytes = b""
         self._single: dict[Term, Conjunction] = {}
         self._index: dict[Term, list[Conjunction]] = {}
-        # each bucket entry's other terms, in step, by number (what the compiled count tests)
+        # each bucket entry's number and other terms, in step, as numbers (what the compiled count reads)
         self._rests: dict[Term, list[bytes]] = {}
         self._term_ids: dict[Term, int] = {}
         self._size: dict[Term, int] = {}
         self._by_terms: dict[frozenset[Term], Conjunction] = {}
         self._joined: dict[Conjunction, dict[Term, Conjunction]] = {}  # conjunction → term → joined
 
+    @property
+    def satisfied_count(self) -> Counts:
+        """How often each kept conjunction has been satisfied, by conjunction."""
+        return Counts(self.numbers, self.counts)
+
+    def _keep(self, conjunction: Conjunction) -> int:
+        """Number a new conjunction, counted from zero."""
+        number = self.numbers[conjunction] = len(self.counts)
+        self.counts.append(0)
+        return number
+
     def single(self, term: Term) -> Conjunction:
         """The one-term conjunction of ``term`` (made once; every term seen is kept)."""
         found = self._single.get(term)
         if found is None:
             found = self._single[term] = Conjunction((term,))
-            self.satisfied_count.setdefault(found, 0)
+            self._keep(found)
         return found
+
+    def single_of(self, term: Term) -> Conjunction | None:
+        """The one-term conjunction of ``term`` if it is kept (it is once the term has been seen)."""
+        return self._single.get(term)
 
     def singles(self) -> Iterable[Conjunction]:
         """Every one-term conjunction kept (one per term ever seen)."""
@@ -93,20 +141,21 @@ class ConjunctionRegistry:
 
     def add(self, conjunction: Conjunction) -> bool:
         """Keep a conjunction of two or more terms; False if it was kept already."""
-        if conjunction in self.satisfied_count:
+        if conjunction in self.numbers:
             return False
-        self.satisfied_count[conjunction] = 0
+        number = self._keep(conjunction)
         # Index under its rarest term (the one satisfied least often so far), so that a step
         # tests it only when that term held; ties go to the smaller bucket.
-        counts = self.satisfied_count
+        counts, numbers = self.counts, self.numbers
         key = min(
             conjunction.terms,
-            key=lambda term: (counts.get(self.single(term), 0), self._size.get(term, 0), str(term)),
+            key=lambda term: (counts[numbers[self.single(term)]], self._size.get(term, 0), str(term)),
         )
         self._index.setdefault(key, []).append(conjunction)
         ids = self._term_ids
-        others = array(_UINT32, [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key])
-        self._rests.setdefault(key, []).append(others.tobytes())
+        others = [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key]
+        rest = array(NUMBER, [number, *others])
+        self._rests.setdefault(key, []).append(rest.tobytes())
         self._size[key] = self._size.get(key, 0) + 1
         return True
 
@@ -114,14 +163,15 @@ class ConjunctionRegistry:
         """Count one step at which exactly ``terms`` held.
 
         Returns the satisfied one-term conjunctions and the satisfied larger ones; the null
-        conjunction, satisfied at every step, is counted too.
+        conjunction, satisfied at every step, is counted too. Their numbers are left in
+        :attr:`satisfied`, for the reinforcers' tables.
         """
-        counts = self.satisfied_count
-        counts[NULL] += 1
         known, single = self._single, self.single
         singles = [known.get(term) or single(term) for term in terms]
-        counts.update(singles)  # counted in C
-        return singles, count_larger(terms, self._index, self._rests, self._term_ids, counts)
+        larger, self.satisfied = count_satisfied(
+            terms, singles, self._index, self._rests, self._term_ids, self.numbers, self.counts
+        )
+        return singles, larger
 
     def __len__(self) -> int:
-        return len(self.satisfied_count)
+        return len(self.counts)

@@ -42,7 +42,7 @@ def chosen(
     ]
     if not candidates:
         return []
-    scores = merits(candidates, registry.satisfied_count, state.baseline, state.rewarded)
+    scores = merits(candidates, registry.numbers, registry.counts, state.baseline_counts, state.reward_counts)
     top = max(scores)
     if min_merit and top < min_merit:
         return []  # no candidate good enough (creation_min_merit; §2.6 has no floor)

@@ -26,19 +26,21 @@ def grow(
 ) -> None:
     """Add to ``state``'s table the joins of its best conjunctions with its best terms; ``table``
     is the satisfied conjunctions of its table."""
-    counts, baseline, rewarded = registry.satisfied_count, state.baseline, state.rewarded
+    # the counts, by conjunction number (tables.py)
+    counts = (registry.numbers, registry.counts, state.baseline_counts, state.reward_counts)
     singles_table = list(filter(state.excluded.isdisjoint, registry.singles()))
     # The population statistics of rates and reward counts: over the single terms alone (the
     # best predicates) and over the whole table (the best conjunctions).
-    sums = table_sums(singles_table, counts, baseline, rewarded)
-    larger_sums = table_sums(chain((NULL,), state.larger), counts, baseline, rewarded)
+    sums = table_sums(singles_table, *counts)
+    larger_sums = table_sums(chain((NULL,), state.larger), *counts)
     whole = [a + b for a, b in zip(sums, larger_sums, strict=True)]
     size = len(singles_table) + 1 + len(state.larger)
-    held = best(table, *_bars(whole, size, parameters.best_sd), counts, baseline, rewarded)
+    rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
+    held = best(table, rate_bar, reward_bar, *counts)
     if parameters.best_pools in ("separate", "predicates") and singles_table:
-        single_bars = _bars(sums, len(singles_table), parameters.best_sd)
+        single_rate_bar, single_reward_bar = _bars(sums, len(singles_table), parameters.best_sd)
         one_term = [c for c in table if len(c) == 1]
-        singles = [c.terms[0] for c in best(one_term, *single_bars, counts, baseline, rewarded)]
+        singles = [c.terms[0] for c in best(one_term, single_rate_bar, single_reward_bar, *counts)]
         if parameters.best_pools == "predicates":
             # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
             chosen = {term.predicate for term in singles}

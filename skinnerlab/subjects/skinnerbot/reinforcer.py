@@ -3,12 +3,13 @@
 Each keeps the two tables of §2.3 — for every conjunction, how often it was satisfied since the
 reinforcer was acquired (read from the global counts minus a baseline taken at acquisition or at
 the last reset), and how often the reinforcer followed on the next step — plus its predictors and
-its place in the chain (level 0 is primary; each link back adds one).
+its place in the chain (level 0 is primary; each link back adds one). The counts are arrays by
+the registry's conjunction numbers (:mod:`.conjunctions`); a number past an array's end reads 0.
 """
 
 from __future__ import annotations
 
-from collections import Counter
+from array import array
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
@@ -16,8 +17,9 @@ from typing import TYPE_CHECKING, Literal
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import Term
-from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
+from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry, Counts
 from skinnerlab.subjects.skinnerbot.merit import merit
+from skinnerlab.subjects.skinnerbot.tables import COUNT, count_rewarded
 
 if TYPE_CHECKING:
     # A live predictor points back at its reinforcer (predictor.py imports this module at run
@@ -41,9 +43,13 @@ class ReinforcerState:
     kind: Kind
     acquired: int
     excluded: frozenset[Term]  # its own :now and :fut terms never explain it
-    baseline: dict[Conjunction, int] = field(default_factory=dict)
-    rewarded: Counter[Conjunction] = field(default_factory=Counter)
+    #: the global counts when it started counting, by number (acquisition, reset; R7 for a larger one)
+    baseline_counts: array[int] = field(default_factory=lambda: array(COUNT))
+    #: how often it followed each conjunction, by number
+    reward_counts: array[int] = field(default_factory=lambda: array(COUNT))
     larger: set[Conjunction] = field(default_factory=set)  # its conjunctions of two or more terms
+    own: bytearray = field(default_factory=bytearray)  # non-zero at the number of each of them
+    numbers: dict[Conjunction, int] = field(default_factory=dict)  # the registry's, once it counts
     predictors: list[LivePredictor] = field(default_factory=list)
     deleted: dict[Conjunction, int] = field(default_factory=dict)  # conjunction → step its predictor went
     false_alarm_since_reward: bool = False
@@ -52,16 +58,34 @@ class ReinforcerState:
 
     def start_counting(self, registry: ConjunctionRegistry) -> None:
         """Counts from now on: take the current global counts as the baseline (acquisition, reset)."""
-        self.baseline = dict(registry.satisfied_count)
-        self.rewarded = Counter()
+        self.numbers = registry.numbers
+        self.baseline_counts = registry.counts[:]
+        self.reward_counts = array(COUNT)
+
+    @property
+    def baseline(self) -> Counts:
+        """The baseline, by conjunction (0 for one kept since)."""
+        return Counts(self.numbers, self.baseline_counts)
+
+    @property
+    def rewarded(self) -> Counts:
+        """How often the reinforcer followed each conjunction, by conjunction."""
+        return Counts(self.numbers, self.reward_counts)
 
     def samples(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> int:
         """How often ``conjunction`` was satisfied since this reinforcer was acquired or reset."""
-        return registry.satisfied_count.get(conjunction, 0) - self.baseline.get(conjunction, 0)
+        number = registry.numbers.get(conjunction)
+        if number is None:
+            return 0
+        baseline = self.baseline_counts
+        return registry.counts[number] - (baseline[number] if number < len(baseline) else 0)
 
     def merit_of(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> float:
         """The conjunction's merit as a predictor of this reinforcer."""
-        return merit(self.rewarded.get(conjunction, 0), self.samples(registry, conjunction))
+        number = registry.numbers.get(conjunction)
+        rewards = self.reward_counts
+        rewarded = rewards[number] if number is not None and number < len(rewards) else 0
+        return merit(rewarded, self.samples(registry, conjunction))
 
     def holds_in_table(self, conjunction: Conjunction) -> bool:
         """Whether the conjunction belongs to this reinforcer's table."""
@@ -80,5 +104,26 @@ class ReinforcerState:
             return False
         registry.add(conjunction)
         self.larger.add(conjunction)
-        self.baseline[conjunction] = registry.satisfied_count[conjunction]
+        number = registry.numbers[conjunction]
+        own, baseline = self.own, self.baseline_counts
+        if number >= len(own):
+            own.extend(bytes(number + 1 - len(own)))
+        own[number] = 1
+        if number >= len(baseline):
+            baseline.frombytes(bytes(baseline.itemsize * (number + 1 - len(baseline))))
+        baseline[number] = registry.counts[number]
         return True
+
+    def count_reward(self, registry: ConjunctionRegistry, singles: int) -> None:
+        """The reinforcer followed the conjunctions of the registry's last count, of which
+        ``singles`` were one-term ones: count it for those of its table (§2.3)."""
+        self.received_count += 1
+        rewards = self.reward_counts
+        if len(rewards) < len(registry.counts):
+            rewards.frombytes(bytes(rewards.itemsize * (len(registry.counts) - len(rewards))))
+        count_rewarded(rewards, registry.satisfied, singles, self.excluded_numbers(registry), self.own)
+
+    def excluded_numbers(self, registry: ConjunctionRegistry) -> tuple[int, ...]:
+        """The numbers of the one-term conjunctions of its excluded terms, those kept so far."""
+        singles = registry.single_of
+        return tuple(registry.numbers[c] for c in map(singles, self.excluded) if c is not None)

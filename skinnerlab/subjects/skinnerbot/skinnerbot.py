@@ -25,12 +25,10 @@ from skinnerlab.records import ReinforcerRecord
 from skinnerlab.subjects.skinnerbot import creation, nonstationarity
 from skinnerlab.subjects.skinnerbot.acquisition import Conditioning
 from skinnerlab.subjects.skinnerbot.acting import NOT_REINFORCED, Acting
-from skinnerlab.subjects.skinnerbot.conjunctions import NULL
 from skinnerlab.subjects.skinnerbot.deletion import RULE_1, RULE_2, DeletionRules
 from skinnerlab.subjects.skinnerbot.growth import grow
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
-from skinnerlab.subjects.skinnerbot.tables import count_members
 from skinnerlab.subjects.subject import SubjectContext
 
 __all__ = ["NOT_REINFORCED", "Skinnerbot"]
@@ -73,12 +71,9 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
     # -- counting (§2.3) --------------------------------------------------------------------------
 
     def _tabulate(self, received: list[ReinforcerState], singles: list[Conjunction], larger: list[Conjunction]) -> None:
+        registry, count = self.registry, len(singles)
         for state in received:
-            state.received_count += 1
-            rewarded, excluded, own = state.rewarded, state.excluded, state.larger
-            rewarded[NULL] += 1
-            rewarded.update(filter(excluded.isdisjoint, singles))  # counted in C
-            count_members(rewarded, larger, own)
+            state.count_reward(registry, count)
 
     # -- after a false alarm: deletion rule 1, the nonstationarity detector (§2.6, §2.1.2) --------
 

@@ -2,20 +2,22 @@
 
 Counting each step's satisfied conjunctions, counting a reward in a reinforcer's table, a table's
 sums of reward rates and counts, its best entries and its candidates' merits are where the learner
-spends most of its time, and they are loops over dicts of counts that Python runs an operation at
-a time. ``pip install`` builds them in C (``_tables.c``) when the machine has a C compiler; each C
-function does the same operations in the same order as its Python twin here, so a run is bit for
-bit the same either way (docs/model.md, "Speed"). Without the compiled module, or with the
-environment variable ``SKINNERLAB_PURE_PYTHON=1`` set before skinnerlab is imported, the Python
-below runs. :data:`COMPILED` says which.
+spends most of its time. The counts they read and write are integer arrays indexed by each
+conjunction's number in the registry (:mod:`.conjunctions`): the global satisfied counts, and each
+reinforcer's baseline and reward counts (:mod:`.reinforcer`), where a number past an array's end
+reads 0. ``pip install`` builds these passes in C (``_tables.c``) when the machine has a C
+compiler; each C function does the same operations in the same order as its Python twin here, so a
+run is bit for bit the same either way (docs/model.md, "Speed"). Without the compiled module, or
+with the environment variable ``SKINNERLAB_PURE_PYTHON=1`` set before skinnerlab is imported, the
+Python below runs. :data:`COMPILED` says which.
 """
 
 from __future__ import annotations
 
 import importlib
 import os
-from collections import Counter
-from collections.abc import Callable, Iterable, Mapping
+from array import array
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from types import ModuleType
 from typing import Any, TypeVar, cast
 
@@ -23,50 +25,93 @@ from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import Term
 from skinnerlab.subjects.skinnerbot.merit import merit
 
-__all__ = ["COMPILED", "best", "count_larger", "count_members", "merits", "table_sums"]
+__all__ = ["COMPILED", "COUNT", "NUMBER", "best", "count_rewarded", "count_satisfied", "merits", "table_sums"]
+
+#: The array type code of the counts: signed 64-bit ints (a count past 2**63 - 1 is an OverflowError).
+COUNT = "q"
+#: The array type code of an unsigned 32-bit int here: conjunction and term numbers, as the C reads them.
+NUMBER = next(code for code in "IL" if array(code).itemsize == 4)
 
 
-def count_larger(
+def _at(values: Sequence[int], number: int) -> int:
+    """``values[number]``, 0 past the end (a conjunction kept after the array was last extended)."""
+    return values[number] if number < len(values) else 0
+
+
+def count_satisfied(
     terms: set[Term],
+    singles: list[Conjunction],
     index: Mapping[Term, list[Conjunction]],
     rests: Mapping[Term, list[bytes]],
     term_ids: Mapping[Term, int],
-    counts: Counter[Conjunction],
-) -> list[Conjunction]:
-    """The conjunctions of ``index[term]`` for each term of ``terms`` (in the set's order) all of
-    whose terms held, in bucket order, each counted once in ``counts``. ``rests[term]`` is each
-    bucket entry's terms other than ``term``, as their numbers in ``term_ids`` (uint32s): what the
-    compiled version tests, against a bitset of the terms that held."""
+    numbers: Mapping[Conjunction, int],
+    counts: array[int],
+) -> tuple[list[Conjunction], bytes]:
+    """Count one step at which exactly ``terms`` held, in ``counts`` by number: the null conjunction
+    (number 0), each of ``singles`` (the one-term conjunctions of ``terms``), and each conjunction of
+    ``index[term]``, for each term of ``terms`` in the set's order, all of whose terms held.
+
+    Returns those larger conjunctions, in bucket order, and the numbers of every conjunction counted
+    (null, singles, larger, in that order) as uint32s. ``rests[term]`` holds, in step with
+    ``index[term]``, each conjunction's number and then the numbers in ``term_ids`` of its terms
+    other than ``term`` (uint32s): what the compiled version reads, testing them against a bitset of
+    the terms that held."""
+    satisfied = array(NUMBER, [0])
+    counts[0] += 1
+    for single in singles:
+        number = numbers[single]
+        counts[number] += 1
+        satisfied.append(number)
     larger: list[Conjunction] = []
-    holds = terms.issuperset  # the subset tests run in C, a bucket at a time
+    holds = terms.issuperset
     for term in terms:
         bucket = index.get(term)
         if bucket:
             larger += filter(holds, bucket)
-    counts.update(larger)  # counted in C
-    return larger
+    for conjunction in larger:
+        number = numbers[conjunction]
+        counts[number] += 1
+        satisfied.append(number)
+    return larger, satisfied.tobytes()
 
 
-def count_members(counter: Counter[Conjunction], items: list[Conjunction], members: set[Conjunction]) -> None:
-    """Count once each of ``items`` that is one of ``members``, in order."""
-    counter.update(filter(members.__contains__, items))
+def count_rewarded(
+    rewarded: array[int], satisfied: bytes, singles: int, excluded: Collection[int], own: bytes | bytearray
+) -> None:
+    """Count one reward in a reinforcer's table: one more for the null conjunction and for each
+    conjunction of ``satisfied`` (numbers as :func:`count_satisfied` returns them) in the table.
+    The ``singles`` numbers after the null one are one-term conjunctions, in the table unless
+    ``excluded``; the rest are larger ones, in it where ``own`` is non-zero at their number.
+    ``rewarded`` must reach the largest number."""
+    numbers = array(NUMBER)
+    numbers.frombytes(satisfied)
+    rewarded[0] += 1
+    for at in range(1, singles + 1):
+        number = numbers[at]
+        if number not in excluded:
+            rewarded[number] += 1
+    for at in range(singles + 1, len(numbers)):
+        number = numbers[at]
+        if number < len(own) and own[number]:
+            rewarded[number] += 1
 
 
 def table_sums(
     conjunctions: Iterable[Conjunction],
-    counts: Mapping[Conjunction, int],
-    baseline: Mapping[Conjunction, int],
-    rewarded: Mapping[Conjunction, int],
+    numbers: Mapping[Conjunction, int],
+    counts: Sequence[int],
+    baseline: Sequence[int],
+    rewarded: Sequence[int],
 ) -> list[float]:
     """Sums of reward rate, its square, reward count and its square over ``conjunctions``, in
     their order (the order fixes the float sums; one never rewarded adds nothing)."""
     rates = squares = 0.0
     total = total_squares = 0
-    since, reward_count = baseline.get, rewarded.get
     for c in conjunctions:
-        r = reward_count(c, 0)
+        number = numbers[c]
+        r = _at(rewarded, number)
         if r:  # a conjunction never rewarded adds nothing; one rewarded has been satisfied (n >= r > 0)
-            rate = r / (counts[c] - since(c, 0))
+            rate = r / (counts[number] - _at(baseline, number))
             rates += rate
             squares += rate * rate
             total += r
@@ -78,17 +123,18 @@ def best(
     conjunctions: list[Conjunction],
     rate_bar: float,
     reward_bar: float,
-    counts: Mapping[Conjunction, int],
-    baseline: Mapping[Conjunction, int],
-    rewarded: Mapping[Conjunction, int],
+    numbers: Mapping[Conjunction, int],
+    counts: Sequence[int],
+    baseline: Sequence[int],
+    rewarded: Sequence[int],
 ) -> list[Conjunction]:
     """Those of ``conjunctions`` whose reward rate (0 if never satisfied) reaches ``rate_bar`` or
     whose reward count reaches ``reward_bar``, in order."""
     found = []
-    since, reward_count = baseline.get, rewarded.get
     for c in conjunctions:
-        n = counts[c] - since(c, 0)
-        r = reward_count(c, 0)
+        number = numbers[c]
+        n = counts[number] - _at(baseline, number)
+        r = _at(rewarded, number)
         if (r / n if n > 0 else 0.0) >= rate_bar or r >= reward_bar:
             found.append(c)
     return found
@@ -96,16 +142,17 @@ def best(
 
 def merits(
     conjunctions: list[Conjunction],
-    counts: Mapping[Conjunction, int],
-    baseline: Mapping[Conjunction, int],
-    rewarded: Mapping[Conjunction, int],
+    numbers: Mapping[Conjunction, int],
+    counts: Sequence[int],
+    baseline: Sequence[int],
+    rewarded: Sequence[int],
 ) -> list[float]:
     """Each conjunction's merit as a predictor of the table's reinforcer (0.0 if never rewarded)."""
-    since, reward_count = baseline.get, rewarded.get
     scores = []
     for c in conjunctions:
-        r = reward_count(c, 0)
-        scores.append(merit(r, counts[c] - since(c, 0)) if r else 0.0)
+        number = numbers[c]
+        r = _at(rewarded, number)
+        scores.append(merit(r, counts[number] - _at(baseline, number)) if r else 0.0)
     return scores
 
 
@@ -138,8 +185,8 @@ def _exact(compiled: Callable[..., Any], python: F) -> F:
 
 #: The Python versions, kept whichever runs: the tests compare the two.
 PYTHON: dict[str, Callable[..., Any]] = {
-    "count_larger": count_larger,
-    "count_members": count_members,
+    "count_satisfied": count_satisfied,
+    "count_rewarded": count_rewarded,
     "table_sums": table_sums,
     "best": best,
     "merits": merits,
@@ -149,9 +196,10 @@ _module = _compiled()
 #: Whether the compiled table passes are in use.
 COMPILED = _module is not None
 if _module is not None:
-    # the counting functions never overflow (they add Python ints); the readers may
-    count_larger = _module.count_larger
-    count_members = _module.count_members
+    # the counting functions raise OverflowError past 2**63 - 1, as the arrays do; the readers may
+    # raise it earlier, where their C arithmetic would not be exact
+    count_satisfied = _module.count_satisfied
+    count_rewarded = _module.count_rewarded
     table_sums = _exact(_module.table_sums, table_sums)
     best = _exact(_module.best, best)
     merits = _exact(_module.merits, merits)
