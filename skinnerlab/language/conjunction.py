@@ -47,6 +47,15 @@ class Conjunction(frozenset[Term]):
     def __init__(self, terms: Iterable[Term] = ()) -> None:  # the work is done in __new__
         pass
 
+    @classmethod
+    def of_distinct(cls, terms: tuple[Term, ...]) -> Conjunction:
+        """The conjunction of ``terms``, known to be distinct terms, in that order, made without
+        checking them (the learner's joins of §2.3 make thousands)."""
+        self = frozenset.__new__(cls, terms)
+        object.__setattr__(self, "terms", terms)
+        object.__setattr__(self, "_text", None)
+        return self
+
     def __setattr__(self, key: str, value: object) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable")
 

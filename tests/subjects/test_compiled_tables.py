@@ -146,20 +146,25 @@ def _table(rows: list[tuple[set[Term], int, int, int]], short: int) -> Table:
 
 @needs_compiled
 @settings(max_examples=200, deadline=None)
-@given(tables_of_counts, st.integers(0, 5), st.floats(0, 1), st.floats(0, 80))
+@given(tables_of_counts, st.integers(0, 5), st.floats(0, 1), st.floats(0, 80), st.data())
 def test_the_table_statistics_are_the_same_bit_for_bit(
-    rows: list[tuple[set[Term], int, int, int]], short: int, rate_bar: float, reward_bar: float
+    rows: list[tuple[set[Term], int, int, int]], short: int, rate_bar: float, reward_bar: float, data: st.DataObject
 ) -> None:
     assert COMPILED is not None
-    order, *counts = table = _table(rows, short)
+    order, numbers, *counts = table = _table(rows, short)
     python = tables.PYTHON
-    sums = COMPILED.table_sums(order, *counts)
-    assert [x.hex() for x in sums] == [x.hex() for x in python["table_sums"](order, *counts)]
-    chosen = COMPILED.best(order, rate_bar, reward_bar, *counts)
-    assert chosen == python["best"](order, rate_bar, reward_bar, *counts)
-    scores = COMPILED.merits(order, *counts)
-    assert [x.hex() for x in scores] == [x.hex() for x in python["merits"](order, *counts)]
-    assert scores == [merit(r, n) if r else 0.0 for r, n in _readings(table)]  # what the arrays say
+    flags = bytes(data.draw(st.lists(st.integers(0, 2), min_size=len(order), max_size=len(order))))
+    excluded = tuple(data.draw(st.lists(st.integers(0, len(order)), max_size=2)))
+    sums = COMPILED.table_sums(flags, excluded, *counts)
+    assert [x.hex() for x in sums] == [x.hex() for x in python["table_sums"](flags, excluded, *counts)]
+    readings = enumerate(zip(_readings(table), flags, strict=True))
+    summed = [r for n, ((r, _), flag) in readings if flag and n not in excluded]
+    assert sums[2:] == [float(sum(summed)), float(sum(r * r for r in summed))]  # what the arrays say
+    chosen = COMPILED.best(order, rate_bar, reward_bar, numbers, *counts)
+    assert chosen == python["best"](order, rate_bar, reward_bar, numbers, *counts)
+    scores = COMPILED.merits(order, numbers, *counts)
+    assert [x.hex() for x in scores] == [x.hex() for x in python["merits"](order, numbers, *counts)]
+    assert scores == [merit(r, n) if r else 0.0 for r, n in _readings(table)]
 
 
 def _readings(table: Table) -> list[tuple[int, int]]:
@@ -196,12 +201,27 @@ def test_counting_a_reward_is_the_same(satisfied: list[int], singles: int, exclu
     assert python == expected
 
 
+@needs_compiled
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.integers(0, 30), max_size=40), st.lists(st.integers(0, 1), max_size=31))
+def test_listing_the_flagged_is_the_same(satisfied: list[int], flags: list[int]) -> None:
+    assert COMPILED is not None
+    kept = [Conjunction((term,)) for term in TERMS[:31]]
+    numbers = array(tables.NUMBER, satisfied).tobytes()
+    found = COMPILED.flagged(numbers, bytes(flags), kept)
+    assert found == tables.PYTHON["flagged"](numbers, bytes(flags), kept)
+    assert found == [kept[n] for n in satisfied if n < len(flags) and flags[n]]
+
+
 def test_counts_too_large_for_the_compiled_arithmetic_fall_back_to_python() -> None:
     c = Conjunction((TERMS[0],))
-    counts = ({NULL: 0, c: 1}, array("q", [0, 3 * 2**40]), array("q", [0, 1]), array("q", [0, 2**40]))
-    assert tables.table_sums([c], *counts) == tables.PYTHON["table_sums"]([c], *counts)
-    assert tables.merits([c], *counts) == tables.PYTHON["merits"]([c], *counts)
-    assert tables.best([c], 0.3, 1.0, *counts) == [c]
+    numbers = {NULL: 0, c: 1}
+    counts = (array("q", [0, 3 * 2**40]), array("q", [0, 1]), array("q", [0, 2**40]))
+    flags = bytes([1, 1])
+    assert tables.table_sums(flags, (), *counts) == tables.PYTHON["table_sums"](flags, (), *counts)
+    assert tables.table_sums(flags, (), *counts)[2] == 2**40
+    assert tables.merits([c], numbers, *counts) == tables.PYTHON["merits"]([c], numbers, *counts)
+    assert tables.best([c], 0.3, 1.0, numbers, *counts) == [c]
     for count in (tables.count_rewarded, tables.PYTHON["count_rewarded"]):
         full = array("q", [2**63 - 1])
         with pytest.raises(OverflowError):
@@ -220,7 +240,9 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
     with pytest.raises(TypeError, match="array"):
         COMPILED.count_satisfied(set(), [], {}, {}, {}, {}, array("i", [0]))
     with pytest.raises(TypeError, match="array"):
-        COMPILED.table_sums([], {}, [0], counts, counts)
+        COMPILED.table_sums(b"", (), [0], counts, counts)
+    with pytest.raises(ValueError, match="at most 8"):
+        COMPILED.table_sums(b"", tuple(range(9)), counts, counts, counts)
     with pytest.raises(TypeError):
         COMPILED.best((), 0.0, 0.0, {}, counts, counts, counts)
     with pytest.raises(ValueError, match="one length"):
@@ -231,8 +253,12 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
         COMPILED.count_satisfied(set(), [Conjunction((TERMS[0],))], {}, {}, {}, {}, counts)
     with pytest.raises(IndexError):
         COMPILED.count_rewarded(array("q"), bytes(8), 1, (), b"")
+    with pytest.raises(IndexError):
+        COMPILED.flagged(bytes(4), b"\x01", [])
+    with pytest.raises(TypeError, match="uint32"):
+        COMPILED.flagged(bytes(3), b"", [])
     with pytest.raises(ZeroDivisionError):
-        COMPILED.table_sums([NULL], {NULL: 0}, counts, counts, array("q", [1]))
+        COMPILED.table_sums(b"\x01", (), counts, counts, array("q", [1]))
 
 
 @pytest.mark.parametrize("python", ["tables", "everything"])

@@ -55,6 +55,27 @@ def test_a_larger_conjunction_counts_only_when_all_its_terms_held() -> None:
     assert registry.satisfied_count[pair] == 1
 
 
+def test_each_count_lists_the_watched_conjunctions_it_satisfied_in_its_order() -> None:
+    """The conjunctions predictors use are watched, kept or not yet (a fixed set's may be met later):
+    each count lists those it satisfied, in its order (null, singles, larger), and no others."""
+    registry = ConjunctionRegistry()
+    pair = registry.joined(registry.single(A), B)
+    registry.add(pair)
+    registry.watch(pair)
+    registry.watch(Conjunction((E,)))  # not kept yet: E has never held
+    registry.watch(NULL)
+    _, larger = registry.count({A, B})
+    assert larger == [pair] and registry.watched_now() == [NULL, pair]
+    registry.count({A, B, E})
+    assert registry.watched_now() == [NULL, registry.single(E), pair]
+    registry.watch(pair, False)
+    registry.watch(Conjunction((D,)))
+    registry.watch(Conjunction((D,)), False)  # no longer used before it was ever kept
+    registry.count({A, B, D, E})
+    assert registry.watched_now() == [NULL, registry.single(E)]
+    assert registry.numbers == {c: n for n, c in enumerate(registry.kept)}  # numbered as kept
+
+
 TERMS = [parse_term(t) for t in ("SEE(light)", "PRESS(bar)", "HEAR(pump)", "AT(a):fut", "GOTO(a):prev", "AT(b):past")]
 _subsets = st.sets(st.sampled_from(TERMS))
 _operations = st.lists(

@@ -300,6 +300,40 @@ done:
     return result;
 }
 
+/* The numbers of the sequence `excluded` (at most 8) into `left_out`: how many, or -1 and an error set. */
+static Py_ssize_t excluded_numbers(PyObject *excluded, Py_ssize_t *left_out)
+{
+    PyObject *sequence = PySequence_Fast(excluded, "excluded must be a sequence of numbers");
+    if (sequence == NULL) {
+        return -1;
+    }
+    Py_ssize_t size = PySequence_Fast_GET_SIZE(sequence);
+    if (size > 8) {
+        Py_DECREF(sequence);
+        PyErr_SetString(PyExc_ValueError, "a table excludes at most 8 terms");
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < size; i++) {
+        left_out[i] = PyLong_AsSsize_t(PySequence_Fast_GET_ITEM(sequence, i));
+        if (left_out[i] == -1 && PyErr_Occurred()) {
+            Py_DECREF(sequence);
+            return -1;
+        }
+    }
+    Py_DECREF(sequence);
+    return size;
+}
+
+static inline int is_one_of(Py_ssize_t number, const Py_ssize_t *left_out, Py_ssize_t size)
+{
+    for (Py_ssize_t i = 0; i < size; i++) {
+        if (left_out[i] == number) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 PyDoc_STRVAR(count_rewarded_doc,
              "count_rewarded(rewarded, satisfied, singles, excluded, own) -> None\n\n"
              "One more in the array('q') `rewarded` at number 0 and at each number of `satisfied` "
@@ -322,24 +356,10 @@ static PyObject *count_rewarded(PyObject *module, PyObject *const *args, Py_ssiz
     }
     const char *satisfied = PyBytes_AS_STRING(args[1]);
     Py_ssize_t size = PyBytes_GET_SIZE(args[1]) / 4;
-    PyObject *excluded = PySequence_Fast(args[3], "excluded must be a sequence of numbers");
-    if (excluded == NULL) {
+    Py_ssize_t left_out[8], excluded_size = excluded_numbers(args[3], left_out);
+    if (excluded_size < 0) {
         return NULL;
     }
-    Py_ssize_t left_out[8], excluded_size = PySequence_Fast_GET_SIZE(excluded);
-    if (excluded_size > 8) {
-        Py_DECREF(excluded);
-        PyErr_SetString(PyExc_ValueError, "a table excludes at most 8 terms");
-        return NULL;
-    }
-    for (Py_ssize_t i = 0; i < excluded_size; i++) {
-        left_out[i] = PyLong_AsSsize_t(PySequence_Fast_GET_ITEM(excluded, i));
-        if (left_out[i] == -1 && PyErr_Occurred()) {
-            Py_DECREF(excluded);
-            return NULL;
-        }
-    }
-    Py_DECREF(excluded);
     Py_buffer rewarded, own;
     if (counts_of(args[0], &rewarded, 1, "rewarded") < 0) {
         return NULL;
@@ -354,10 +374,7 @@ static PyObject *count_rewarded(PyObject *module, PyObject *const *args, Py_ssiz
         memcpy(&number, satisfied + 4 * at, 4);
         int counted;
         if (at <= singles) {
-            counted = 1;
-            for (Py_ssize_t i = 0; i < excluded_size; i++) {
-                counted &= left_out[i] != (Py_ssize_t)number;
-            }
+            counted = !is_one_of(number, left_out, excluded_size);
         } else {
             counted = (Py_ssize_t)number < own.len && ((const char *)own.buf)[number] != 0;
         }
@@ -369,6 +386,44 @@ static PyObject *count_rewarded(PyObject *module, PyObject *const *args, Py_ssiz
         return NULL;
     }
     Py_RETURN_NONE;
+}
+
+PyDoc_STRVAR(flagged_doc,
+             "flagged(satisfied, flags, kept) -> list\n\n"
+             "kept[number] for each number of `satisfied` (uint32 bytes) where the bytes `flags` are "
+             "non-zero, in order.");
+
+static PyObject *flagged(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("flagged", args, nargs, 3, 2, 0, 0) < 0) {
+        return NULL;
+    }
+    if (!PyBytes_Check(args[0]) || PyBytes_GET_SIZE(args[0]) % 4 != 0) {
+        PyErr_SetString(PyExc_TypeError, "satisfied must be bytes of uint32 numbers");
+        return NULL;
+    }
+    Py_buffer flags;
+    if (PyObject_GetBuffer(args[1], &flags, PyBUF_SIMPLE) < 0) {
+        return NULL;
+    }
+    const char *satisfied = PyBytes_AS_STRING(args[0]), *flag = flags.buf;
+    Py_ssize_t size = PyBytes_GET_SIZE(args[0]) / 4;
+    PyObject *kept = args[2], *found = PyList_New(0);
+    for (Py_ssize_t at = 0; at < size && found != NULL; at++) {
+        uint32_t number;
+        memcpy(&number, satisfied + 4 * at, 4);
+        if ((Py_ssize_t)number >= flags.len || !flag[number]) {
+            continue;
+        }
+        if ((Py_ssize_t)number >= PyList_GET_SIZE(kept)) {
+            PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of those kept");
+            Py_CLEAR(found);
+        } else if (PyList_Append(found, PyList_GET_ITEM(kept, number)) < 0) {
+            Py_CLEAR(found);
+        }
+    }
+    PyBuffer_Release(&flags);
+    return found;
 }
 
 /* The counts a reader reads: satisfied, baseline, reward; released together. */
@@ -400,20 +455,15 @@ static void release(Table *table)
     PyBuffer_Release(&table->rewarded);
 }
 
-/* The reward count r of conjunction `c`, and (if `samples`) n = counts - baseline; -1 and an error
-   set on failure: a conjunction with no number, a number past the counts' end, a count too large. */
-static int reward_and_samples(PyObject *c, PyObject *numbers, const Table *table, int samples, int64_t *r,
-                              int64_t *n)
+/* The reward count r at `number`, and (if `samples`) n = counts - baseline there; -1 and an error
+   set on failure: a number past the counts' end, a count too large for exact arithmetic. */
+static int reading(const Table *table, Py_ssize_t number, int samples, int64_t *r, int64_t *n)
 {
-    Py_ssize_t number = number_of(numbers, c);
-    if (number < 0) {
-        return -1;
-    }
     *r = at(&table->rewarded, number);
+    *n = 0;
     if (exact(*r) < 0) {
         return -1;
     }
-    *n = 0;
     if (!samples) {
         return 0;
     }
@@ -430,35 +480,45 @@ static int reward_and_samples(PyObject *c, PyObject *numbers, const Table *table
 }
 
 PyDoc_STRVAR(table_sums_doc,
-             "table_sums(conjunctions, numbers, counts, baseline, rewarded) -> list\n\n"
+             "table_sums(flags, excluded, counts, baseline, rewarded) -> list\n\n"
              "[sum of rates, sum of squared rates, sum of reward counts, sum of squared counts] over the "
-             "conjunctions ever rewarded, in the iterable's order; a rate is r / (counts - baseline), each "
-             "read at the conjunction's number in `numbers`.");
+             "numbers where the bytes `flags` are non-zero, but for those in the sequence `excluded`, in "
+             "ascending order; a rate is r / (counts - baseline), and one never rewarded adds nothing.");
 
 static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("table_sums", args, nargs, 5, -1, 1, 2) < 0) {
+    if (check_arguments("table_sums", args, nargs, 5, -1, 0, 0) < 0) {
+        return NULL;
+    }
+    Py_ssize_t left_out[8], excluded_size = excluded_numbers(args[1], left_out);
+    if (excluded_size < 0) {
+        return NULL;
+    }
+    Py_buffer flags;
+    if (PyObject_GetBuffer(args[0], &flags, PyBUF_SIMPLE) < 0) {
         return NULL;
     }
     Table table;
     if (table_of(args + 2, &table) < 0) {
+        PyBuffer_Release(&flags);
         return NULL;
     }
-    PyObject *numbers = args[1], *c, *iterator = PyObject_GetIter(args[0]);
+    const char *flag = flags.buf;
     double rates = 0.0, squares = 0.0;
     int64_t total = 0, total_squares = 0;
-    while (iterator != NULL && (c = PyIter_Next(iterator)) != NULL) {
-        int64_t r, n;
-        int failed = reward_and_samples(c, numbers, &table, 0, &r, &n);
-        if (failed == 0 && r != 0) { /* one never rewarded adds nothing: its samples are not read */
-            failed = reward_and_samples(c, numbers, &table, 1, &r, &n);
+    for (Py_ssize_t number = 0; number < flags.len; number++) {
+        if (!flag[number] || is_one_of(number, left_out, excluded_size)) {
+            continue;
         }
-        Py_DECREF(c);
-        if (failed < 0) {
+        int64_t r, n;
+        if (reading(&table, number, 0, &r, &n) < 0) {
             break;
         }
-        if (r == 0) {
+        if (r == 0) { /* one never rewarded adds nothing: its samples are not read */
             continue;
+        }
+        if (reading(&table, number, 1, &r, &n) < 0) {
+            break;
         }
         if (n == 0) {
             PyErr_SetString(PyExc_ZeroDivisionError, "division by zero");
@@ -474,8 +534,8 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
             break;
         }
     }
-    Py_XDECREF(iterator);
     release(&table);
+    PyBuffer_Release(&flags);
     if (PyErr_Occurred()) {
         return NULL;
     }
@@ -505,8 +565,9 @@ static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
     Py_ssize_t size = PyList_GET_SIZE(conjunctions);
     for (Py_ssize_t i = 0; i < size && found != NULL; i++) {
         PyObject *c = PyList_GET_ITEM(conjunctions, i);
+        Py_ssize_t number = number_of(numbers, c);
         int64_t r, n;
-        if (reward_and_samples(c, numbers, &table, 1, &r, &n) < 0) {
+        if (number < 0 || reading(&table, number, 1, &r, &n) < 0) {
             Py_CLEAR(found);
             break;
         }
@@ -538,9 +599,8 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
     PyObject *scores = PyList_New(size);
     for (Py_ssize_t i = 0; i < size && scores != NULL; i++) {
         int64_t r, n;
-        PyObject *c = PyList_GET_ITEM(conjunctions, i);
-        if (reward_and_samples(c, numbers, &table, 0, &r, &n) < 0 ||
-            (r != 0 && reward_and_samples(c, numbers, &table, 1, &r, &n) < 0)) {
+        Py_ssize_t number = number_of(numbers, PyList_GET_ITEM(conjunctions, i));
+        if (number < 0 || reading(&table, number, 0, &r, &n) < 0 || (r != 0 && reading(&table, number, 1, &r, &n) < 0)) {
             Py_CLEAR(scores);
             break;
         }
@@ -563,6 +623,7 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
 static PyMethodDef methods[] = {
     {"count_satisfied", (PyCFunction)(void (*)(void))count_satisfied, METH_FASTCALL, count_satisfied_doc},
     {"count_rewarded", (PyCFunction)(void (*)(void))count_rewarded, METH_FASTCALL, count_rewarded_doc},
+    {"flagged", (PyCFunction)(void (*)(void))flagged, METH_FASTCALL, flagged_doc},
     {"table_sums", (PyCFunction)(void (*)(void))table_sums, METH_FASTCALL, table_sums_doc},
     {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},
     {"merits", (PyCFunction)(void (*)(void))merits, METH_FASTCALL, merits_doc},

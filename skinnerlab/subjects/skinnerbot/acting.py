@@ -21,7 +21,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
 from skinnerlab.parameters import PredictorsParameters, SkinnerbotParameters
 from skinnerlab.records import PredictorRecord, Record, ReinforcerRecord
-from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
+from skinnerlab.subjects.skinnerbot.conjunctions import ConjunctionRegistry
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import Kind, ReinforcerState
 from skinnerlab.subjects.skinnerbot.selection import Moment, Planner
@@ -48,6 +48,16 @@ P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 #: look-ahead, -helper merit, id, action, predictor, requester). A plain tuple: one is made per
 #: applicable predictor per step.
 _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePredictor | None]
+
+
+def _rank(candidate: _Candidate) -> tuple[float, int, int, float, int]:
+    """What ranks a candidate of selection, best first."""
+    return candidate[:5]
+
+
+def _identifier(candidate: _Candidate) -> int:
+    """The id of a candidate's predictor, the last of its ranks."""
+    return candidate[4]
 
 
 @mypyc_attr(allow_interpreted_subclasses=True)  # compiled (setup.py), and open to subclasses in Python
@@ -117,6 +127,7 @@ class Acting(Subject, Generic[P]):
         predictor.prerequisites = self.planner.prerequisites(conjunction)
         reinforcer.predictors.append(predictor)
         self.by_conjunction.setdefault(conjunction, []).append(predictor)
+        self.registry.watch(conjunction)
         if record:
             self._events.append(predictor.record(t, "created", reason))
         return predictor
@@ -189,15 +200,15 @@ class Acting(Subject, Generic[P]):
         """Count the step that just ended: the conjunctions that held, the reinforcers that
         followed, and each predictor that applied, a success or a false alarm (§2.3, §2.6)."""
         terms = {term for term in self.memory.retrospective_terms(PLACE) if term.predicate.name != CAN}
-        singles, larger = self.registry.count(terms)
-        satisfied = [NULL, *singles, *larger]
+        registry = self.registry
+        singles, larger = registry.count(terms)
         received = [s for s in self.reinforcers.values() if self._received(s, observation)]
         got = {state.predicate for state in received}
         if received:
             self._tabulate(received, singles, larger)
         successes: dict[Predicate, list[LivePredictor]] = {}
         by_conjunction = self.by_conjunction
-        for conjunction in [*filter(by_conjunction.__contains__, satisfied)]:
+        for conjunction in registry.watched_now():  # the satisfied conjunctions that predictors use
             for predictor in tuple(by_conjunction.get(conjunction, ())):
                 # the predictor's antecedent held: count it (inline: this is the hot loop)
                 state = predictor.reinforcer
@@ -270,7 +281,7 @@ class Acting(Subject, Generic[P]):
         goal's level, the most reliable predictor (a requested CAN goal ranks by its requester's
         merit times its own, discounted, R14), then a direct action before a requested one, then
         the least look-ahead."""
-        plan = self.planner.plan_checked
+        planner = self.planner
         moment = Moment.of(self.memory, here, available)
         now, remembered = moment.now, moment.remembered
         self._helper_plans = {}
@@ -285,16 +296,18 @@ class Acting(Subject, Generic[P]):
                     needed, recalled = predictor.prerequisites
                     if not needed <= now or not recalled <= remembered:
                         continue  # a stimulus it needs is absent: no plan can satisfy it
-                    action, block, ahead = plan(predictor.conjunction, moment)
+                    action, block, ahead = planner.plan_checked(predictor.conjunction, moment)
                     if action is not None:
                         rank = -predictor.merit
                         candidates.append((rank, 0, ahead, rank, predictor.id, action, predictor, None))
                     elif block is not None:
                         candidates.extend(self._requests(predictor, block, level, moment))
             if candidates:
-                candidates.sort(key=lambda c: c[:5])
-                first = candidates[0][:4]
+                # the best rank, and those tied with it by id (as a stable sort of them all would list them)
+                first = min(candidates, key=_rank)[:4]
                 tied = [c for c in candidates if c[:4] == first]
+                if len(tied) > 1:
+                    tied.sort(key=_identifier)
                 chosen = tied[0] if len(tied) == 1 else tied[self.rng.randrange(len(tied))]
                 return chosen[5], chosen[6], chosen[7]
         return None

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Iterator, MutableMapping
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import TemporalTag, Term
-from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied
+from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied, flagged
 
 __all__ = ["NULL", "ConjunctionRegistry", "Counts", "term_order"]
 
@@ -77,6 +77,13 @@ class ConjunctionRegistry:
         self.numbers: dict[Conjunction, int] = {NULL: 0}
         #: how often each has been satisfied, by number
         self.counts: array[int] = array(COUNT, [0])
+        #: each kept conjunction, by number
+        self.kept: list[Conjunction] = [NULL]
+        #: non-zero at the number of each one-term conjunction
+        self.one_term = bytearray(1)
+        #: non-zero at the number of each conjunction a predictor uses (see :meth:`watch`)
+        self.watched = bytearray(1)
+        self._waiting: set[Conjunction] = set()  # watched, and not kept yet
         #: the numbers of the conjunctions satisfied at the last count (uint32s: null, singles, larger)
         self.satisfied: bytes = b""
         self._single: dict[Term, Conjunction] = {}
@@ -97,7 +104,27 @@ class ConjunctionRegistry:
         """Number a new conjunction, counted from zero."""
         number = self.numbers[conjunction] = len(self.counts)
         self.counts.append(0)
+        self.kept.append(conjunction)
+        self.one_term.append(len(conjunction) == 1)
+        waiting = self._waiting
+        self.watched.append(bool(waiting) and conjunction in waiting)
+        waiting.discard(conjunction)
         return number
+
+    def watch(self, conjunction: Conjunction, watched: bool = True) -> None:
+        """Mark whether a predictor uses ``conjunction``, so that each count lists it when it is
+        satisfied (:meth:`watched_now`); one not kept yet is marked when it is."""
+        number = self.numbers.get(conjunction)
+        if number is not None:
+            self.watched[number] = watched
+        elif watched:
+            self._waiting.add(conjunction)
+        else:
+            self._waiting.discard(conjunction)
+
+    def watched_now(self) -> list[Conjunction]:
+        """The watched conjunctions satisfied at the last count, in its order."""
+        return flagged(self.satisfied, self.watched, self.kept)
 
     def single(self, term: Term) -> Conjunction:
         """The one-term conjunction of ``term`` (made once; every term seen is kept)."""
@@ -112,15 +139,19 @@ class ConjunctionRegistry:
         return self._single.get(term)
 
     def singles(self) -> Iterable[Conjunction]:
-        """Every one-term conjunction kept (one per term ever seen)."""
+        """Every one-term conjunction kept (one per term ever seen), in the order they were kept."""
         return self._single.values()
+
+    def single_count(self) -> int:
+        """How many one-term conjunctions are kept."""
+        return len(self._single)
 
     def joined(self, conjunction: Conjunction, term: Term) -> Conjunction:
         """``conjunction & term``, the same object each time (terms in the paper's order)."""
-        key = conjunction.term_set | {term}
+        key = frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            found = self._by_terms[key] = Conjunction(sorted(key, key=term_order))
+            found = self._by_terms[key] = Conjunction.of_distinct(tuple(sorted(key, key=term_order)))
         return found
 
     def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:
@@ -146,11 +177,19 @@ class ConjunctionRegistry:
         number = self._keep(conjunction)
         # Index under its rarest term (the one satisfied least often so far), so that a step
         # tests it only when that term held; ties go to the smaller bucket.
-        counts, numbers = self.counts, self.numbers
-        key = min(
-            conjunction.terms,
-            key=lambda term: (counts[numbers[self.single(term)]], self._size.get(term, 0), str(term)),
-        )
+        # (The first term of least (count, bucket size, text), as min() with that key would find.)
+        counts, numbers, sizes = self.counts, self.numbers, self._size
+        key: Term | None = None
+        key_count = key_size = 0
+        for term in conjunction.terms:
+            count, size = counts[numbers[self.single(term)]], sizes.get(term, 0)
+            if (
+                key is None
+                or count < key_count
+                or (count == key_count and (size < key_size or (size == key_size and str(term) < str(key))))
+            ):
+                key, key_count, key_size = term, count, size
+        assert key is not None, "a kept conjunction has two or more terms"
         self._index.setdefault(key, []).append(conjunction)
         ids = self._term_ids
         others = [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key]

@@ -10,8 +10,6 @@ creation does (``grow_on``).
 
 from __future__ import annotations
 
-from itertools import chain
-
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.parameters import SkinnerbotParameters
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
@@ -27,31 +25,33 @@ def grow(
     """Add to ``state``'s table the joins of its best conjunctions with its best terms; ``table``
     is the satisfied conjunctions of its table."""
     # the counts, by conjunction number (tables.py)
-    counts = (registry.numbers, registry.counts, state.baseline_counts, state.reward_counts)
-    singles_table = list(filter(state.excluded.isdisjoint, registry.singles()))
+    counts = (registry.counts, state.baseline_counts, state.reward_counts)
+    numbers, excluded = registry.numbers, state.excluded_numbers(registry)
+    singles_size = registry.single_count() - len(excluded)
     # The population statistics of rates and reward counts: over the single terms alone (the
-    # best predicates) and over the whole table (the best conjunctions).
-    sums = table_sums(singles_table, *counts)
-    larger_sums = table_sums(chain((NULL,), state.larger), *counts)
+    # best predicates) and over the whole table (the best conjunctions), each summed in the order
+    # the conjunctions were kept.
+    sums = table_sums(registry.one_term, excluded, *counts)
+    larger_sums = table_sums(state.own, (), *counts)  # the null conjunction and the larger ones
     whole = [a + b for a, b in zip(sums, larger_sums, strict=True)]
-    size = len(singles_table) + 1 + len(state.larger)
+    size = singles_size + 1 + len(state.larger)
     rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
-    held = best(table, rate_bar, reward_bar, *counts)
-    if parameters.best_pools in ("separate", "predicates") and singles_table:
-        single_rate_bar, single_reward_bar = _bars(sums, len(singles_table), parameters.best_sd)
+    held = best(table, rate_bar, reward_bar, numbers, *counts)
+    if parameters.best_pools in ("separate", "predicates") and singles_size:
+        single_rate_bar, single_reward_bar = _bars(sums, singles_size, parameters.best_sd)
         one_term = [c for c in table if len(c) == 1]
-        singles = [c.terms[0] for c in best(one_term, single_rate_bar, single_reward_bar, *counts)]
+        singles = [c.terms[0] for c in best(one_term, single_rate_bar, single_reward_bar, numbers, *counts)]
         if parameters.best_pools == "predicates":
             # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
             chosen = {term.predicate for term in singles}
             singles = [c.terms[0] for c in table if len(c) == 1 and c.terms[0].predicate in chosen]
     else:
         singles = [c.terms[0] for c in held if len(c) == 1]
-    own, extensions, max_terms = state.larger, registry.extensions, parameters.max_terms
+    own, max_terms = state.larger, parameters.max_terms
     for conjunction in held:
         if conjunction is NULL or len(conjunction) >= max_terms:
             continue  # the null conjunction joined with a term is that term, already kept
-        for larger in extensions(conjunction, singles):
+        for larger in registry.extensions(conjunction, singles):
             if larger not in own:
                 state.add_larger(registry, larger)
 

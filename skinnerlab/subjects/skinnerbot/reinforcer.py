@@ -48,7 +48,8 @@ class ReinforcerState:
     #: how often it followed each conjunction, by number
     reward_counts: array[int] = field(default_factory=lambda: array(COUNT))
     larger: set[Conjunction] = field(default_factory=set)  # its conjunctions of two or more terms
-    own: bytearray = field(default_factory=bytearray)  # non-zero at the number of each of them
+    #: non-zero at the number of each of them, and of the null conjunction (0), in every table
+    own: bytearray = field(default_factory=lambda: bytearray(b"\x01"))
     numbers: dict[Conjunction, int] = field(default_factory=dict)  # the registry's, once it counts
     predictors: list[LivePredictor] = field(default_factory=list)
     deleted: dict[Conjunction, int] = field(default_factory=dict)  # conjunction → step its predictor went

@@ -66,6 +66,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
         sharing.remove(predictor)
         if not sharing:
             del self.by_conjunction[predictor.conjunction]
+            self.registry.watch(predictor.conjunction, False)
         self._events.append(predictor.record(t, "deleted", reason))
 
     # -- counting (§2.3) --------------------------------------------------------------------------

@@ -17,7 +17,7 @@ from __future__ import annotations
 import importlib
 import os
 from array import array
-from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from types import ModuleType
 from typing import Any, TypeVar, cast
 
@@ -25,7 +25,17 @@ from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import Term
 from skinnerlab.subjects.skinnerbot.merit import merit
 
-__all__ = ["COMPILED", "COUNT", "NUMBER", "best", "count_rewarded", "count_satisfied", "merits", "table_sums"]
+__all__ = [
+    "COMPILED",
+    "COUNT",
+    "NUMBER",
+    "best",
+    "count_rewarded",
+    "count_satisfied",
+    "flagged",
+    "merits",
+    "table_sums",
+]
 
 #: The array type code of the counts: signed 64-bit ints (a count past 2**63 - 1 is an OverflowError).
 COUNT = "q"
@@ -96,19 +106,29 @@ def count_rewarded(
             rewarded[number] += 1
 
 
+def flagged(satisfied: bytes, flags: bytes | bytearray, kept: list[Conjunction]) -> list[Conjunction]:
+    """``kept[number]`` for each of the numbers ``satisfied`` (uint32s) where ``flags`` is
+    non-zero, in order."""
+    numbers = array(NUMBER)
+    numbers.frombytes(satisfied)
+    return [kept[number] for number in numbers if number < len(flags) and flags[number]]
+
+
 def table_sums(
-    conjunctions: Iterable[Conjunction],
-    numbers: Mapping[Conjunction, int],
+    flags: bytes | bytearray,
+    excluded: Collection[int],
     counts: Sequence[int],
     baseline: Sequence[int],
     rewarded: Sequence[int],
 ) -> list[float]:
-    """Sums of reward rate, its square, reward count and its square over ``conjunctions``, in
-    their order (the order fixes the float sums; one never rewarded adds nothing)."""
+    """Sums of reward rate, its square, reward count and its square over the numbers where
+    ``flags`` is non-zero, but for those ``excluded``, in ascending order (the order fixes the
+    float sums; one never rewarded adds nothing)."""
     rates = squares = 0.0
     total = total_squares = 0
-    for c in conjunctions:
-        number = numbers[c]
+    for number, flag in enumerate(flags):
+        if not flag or number in excluded:
+            continue
         r = _at(rewarded, number)
         if r:  # a conjunction never rewarded adds nothing; one rewarded has been satisfied (n >= r > 0)
             rate = r / (counts[number] - _at(baseline, number))
@@ -187,6 +207,7 @@ def _exact(compiled: Callable[..., Any], python: F) -> F:
 PYTHON: dict[str, Callable[..., Any]] = {
     "count_satisfied": count_satisfied,
     "count_rewarded": count_rewarded,
+    "flagged": flagged,
     "table_sums": table_sums,
     "best": best,
     "merits": merits,
@@ -200,6 +221,7 @@ if _module is not None:
     # raise it earlier, where their C arithmetic would not be exact
     count_satisfied = _module.count_satisfied
     count_rewarded = _module.count_rewarded
+    flagged = _module.flagged
     table_sums = _exact(_module.table_sums, table_sums)
     best = _exact(_module.best, best)
     merits = _exact(_module.merits, merits)
