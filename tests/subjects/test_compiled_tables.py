@@ -185,7 +185,9 @@ def _readings(table: Table) -> list[tuple[int, int]]:
     st.lists(st.integers(1, 30), max_size=2),
     st.lists(st.integers(0, 1), max_size=31),
 )
-def test_counting_a_reward_is_the_same(satisfied: list[int], singles: int, excluded: list[int], own: list[int]) -> None:
+def test_counting_a_reward_and_listing_the_table_are_the_same(
+    satisfied: list[int], singles: int, excluded: list[int], own: list[int]
+) -> None:
     assert COMPILED is not None
     numbers = array(tables.NUMBER, [0, *satisfied]).tobytes()
     singles = min(singles, len(satisfied))
@@ -195,10 +197,16 @@ def test_counting_a_reward_is_the_same(satisfied: list[int], singles: int, exclu
     assert compiled == python
     expected = array("q", range(31))
     expected[0] += 1
+    members = [0]
     for at, number in enumerate(satisfied, start=1):
         in_table = number not in excluded if at <= singles else number < len(own) and own[number] == 1
         expected[number] += in_table
+        members += [number] * in_table
     assert python == expected
+    kept = [Conjunction((TERMS[n % len(TERMS)],)) if n else NULL for n in range(31)]
+    found = COMPILED.table_members(numbers, singles, tuple(excluded), bytes(own), kept)
+    assert found == tables.PYTHON["table_members"](numbers, singles, tuple(excluded), bytes(own), kept)
+    assert found == [kept[n] for n in members]
 
 
 @needs_compiled
@@ -206,7 +214,7 @@ def test_counting_a_reward_is_the_same(satisfied: list[int], singles: int, exclu
 @given(st.lists(st.integers(0, 30), max_size=40), st.lists(st.integers(0, 1), max_size=31))
 def test_listing_the_flagged_is_the_same(satisfied: list[int], flags: list[int]) -> None:
     assert COMPILED is not None
-    kept = [Conjunction((term,)) for term in TERMS[:31]]
+    kept = [Conjunction((TERMS[n % len(TERMS)],)) for n in range(31)]
     numbers = array(tables.NUMBER, satisfied).tobytes()
     found = COMPILED.flagged(numbers, bytes(flags), kept)
     assert found == tables.PYTHON["flagged"](numbers, bytes(flags), kept)

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from skinnerlab.language import parse_term
 from skinnerlab.language.conjunction import Conjunction
+from skinnerlab.language.term import Term
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry, term_order
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
 
@@ -134,6 +135,24 @@ def test_joined_gives_the_same_object_in_the_papers_order() -> None:
     assert str(mixed) == "HEAR(pump):past & GOTO(b):prev & HEAR(pump) & AT(a):fut"
     assert registry.single(press) is registry.single(press)
     assert [str(t) for t in sorted(mixed.terms, key=term_order)] == [str(t) for t in mixed.terms]
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.permutations(TERMS), min_size=1, max_size=4), st.integers(1, len(TERMS)))
+def test_joins_in_any_order_are_one_conjunction_in_the_papers_order(orders: list[list[Term]], size: int) -> None:
+    """However a conjunction is grown, term by term (from a single, or from a conjunction made
+    elsewhere in another order), it is one object, its terms in the paper's order."""
+    registry = ConjunctionRegistry()
+    made = []
+    for order in orders:
+        grown = registry.single(order[0])
+        for term in order[1:size]:
+            grown = registry.joined(grown, term)
+        made.append(grown)
+        assert list(grown.terms) == sorted(order[:size], key=term_order)
+    assert len({id(c) for c in made if c.term_set == made[0].term_set}) == 1
+    elsewhere = Conjunction(sorted(TERMS[:2], key=str, reverse=True))  # not in the paper's order
+    assert list(registry.joined(elsewhere, TERMS[2]).terms) == sorted(TERMS[:3], key=term_order)
 
 
 # -- a reinforcer's tables ------------------------------------------------------------------------

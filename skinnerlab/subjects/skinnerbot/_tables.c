@@ -334,6 +334,47 @@ static inline int is_one_of(Py_ssize_t number, const Py_ssize_t *left_out, Py_ss
     return 0;
 }
 
+/* The conjunctions of one reinforcer's table among those of a count: `satisfied` (uint32 numbers,
+   as count_satisfied returns them: null, singles, larger), of which the `singles` after the null
+   one are one-term conjunctions, in the table unless excluded, and the rest larger ones, in it
+   where `own` is non-zero at their number. */
+typedef struct {
+    const char *satisfied;
+    Py_ssize_t size, singles, excluded_size;
+    Py_ssize_t left_out[8];
+    Py_buffer own;
+} Selection;
+
+/* The selection from arguments (satisfied, singles, excluded, own); -1 and an error set on failure. */
+static int selection_of(PyObject *const *args, Selection *selection)
+{
+    if (!PyBytes_Check(args[0]) || PyBytes_GET_SIZE(args[0]) % 4 != 0) {
+        PyErr_SetString(PyExc_TypeError, "satisfied must be bytes of uint32 numbers");
+        return -1;
+    }
+    selection->satisfied = PyBytes_AS_STRING(args[0]);
+    selection->size = PyBytes_GET_SIZE(args[0]) / 4;
+    selection->singles = PyLong_AsSsize_t(args[1]);
+    if (selection->singles == -1 && PyErr_Occurred()) {
+        return -1;
+    }
+    selection->excluded_size = excluded_numbers(args[2], selection->left_out);
+    if (selection->excluded_size < 0) {
+        return -1;
+    }
+    return PyObject_GetBuffer(args[3], &selection->own, PyBUF_SIMPLE);
+}
+
+/* The number at place `at` (from 1) of the selection's count, and whether it is in the table. */
+static int selected(const Selection *selection, Py_ssize_t at, uint32_t *number)
+{
+    memcpy(number, selection->satisfied + 4 * at, 4);
+    if (at <= selection->singles) {
+        return !is_one_of(*number, selection->left_out, selection->excluded_size);
+    }
+    return (Py_ssize_t)*number < selection->own.len && ((const char *)selection->own.buf)[*number] != 0;
+}
+
 PyDoc_STRVAR(count_rewarded_doc,
              "count_rewarded(rewarded, satisfied, singles, excluded, own) -> None\n\n"
              "One more in the array('q') `rewarded` at number 0 and at each number of `satisfied` "
@@ -346,46 +387,57 @@ static PyObject *count_rewarded(PyObject *module, PyObject *const *args, Py_ssiz
     if (check_arguments("count_rewarded", args, nargs, 5, -1, 0, 0) < 0) {
         return NULL;
     }
-    if (!PyBytes_Check(args[1]) || PyBytes_GET_SIZE(args[1]) % 4 != 0) {
-        PyErr_SetString(PyExc_TypeError, "satisfied must be bytes of uint32 numbers");
+    Selection selection;
+    if (selection_of(args + 1, &selection) < 0) {
         return NULL;
     }
-    Py_ssize_t singles = PyLong_AsSsize_t(args[2]);
-    if (singles == -1 && PyErr_Occurred()) {
-        return NULL;
-    }
-    const char *satisfied = PyBytes_AS_STRING(args[1]);
-    Py_ssize_t size = PyBytes_GET_SIZE(args[1]) / 4;
-    Py_ssize_t left_out[8], excluded_size = excluded_numbers(args[3], left_out);
-    if (excluded_size < 0) {
-        return NULL;
-    }
-    Py_buffer rewarded, own;
+    Py_buffer rewarded;
     if (counts_of(args[0], &rewarded, 1, "rewarded") < 0) {
-        return NULL;
-    }
-    if (PyObject_GetBuffer(args[4], &own, PyBUF_SIMPLE) < 0) {
-        PyBuffer_Release(&rewarded);
+        PyBuffer_Release(&selection.own);
         return NULL;
     }
     int failed = increment(&rewarded, 0);
-    for (Py_ssize_t at = 1; at < size && !failed; at++) {
+    for (Py_ssize_t at = 1; at < selection.size && !failed; at++) {
         uint32_t number;
-        memcpy(&number, satisfied + 4 * at, 4);
-        int counted;
-        if (at <= singles) {
-            counted = !is_one_of(number, left_out, excluded_size);
-        } else {
-            counted = (Py_ssize_t)number < own.len && ((const char *)own.buf)[number] != 0;
-        }
-        failed = counted ? increment(&rewarded, number) : 0;
+        failed = selected(&selection, at, &number) ? increment(&rewarded, number) : 0;
     }
-    PyBuffer_Release(&own);
+    PyBuffer_Release(&selection.own);
     PyBuffer_Release(&rewarded);
     if (failed) {
         return NULL;
     }
     Py_RETURN_NONE;
+}
+
+PyDoc_STRVAR(table_members_doc,
+             "table_members(satisfied, singles, excluded, own, kept) -> list\n\n"
+             "kept[0], then kept[number] for each number of `satisfied` in the table, as count_rewarded "
+             "selects them, in order.");
+
+static PyObject *table_members(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("table_members", args, nargs, 5, 4, 0, 0) < 0) {
+        return NULL;
+    }
+    Selection selection;
+    if (selection_of(args, &selection) < 0) {
+        return NULL;
+    }
+    PyObject *kept = args[4], *found = PyList_New(0);
+    for (Py_ssize_t at = 0; at < selection.size && found != NULL; at++) {
+        uint32_t number = 0;
+        if (at > 0 && !selected(&selection, at, &number)) {
+            continue;
+        }
+        if ((Py_ssize_t)number >= PyList_GET_SIZE(kept)) {
+            PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of those kept");
+            Py_CLEAR(found);
+        } else if (PyList_Append(found, PyList_GET_ITEM(kept, number)) < 0) {
+            Py_CLEAR(found);
+        }
+    }
+    PyBuffer_Release(&selection.own);
+    return found;
 }
 
 PyDoc_STRVAR(flagged_doc,
@@ -623,6 +675,7 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
 static PyMethodDef methods[] = {
     {"count_satisfied", (PyCFunction)(void (*)(void))count_satisfied, METH_FASTCALL, count_satisfied_doc},
     {"count_rewarded", (PyCFunction)(void (*)(void))count_rewarded, METH_FASTCALL, count_rewarded_doc},
+    {"table_members", (PyCFunction)(void (*)(void))table_members, METH_FASTCALL, table_members_doc},
     {"flagged", (PyCFunction)(void (*)(void))flagged, METH_FASTCALL, flagged_doc},
     {"table_sums", (PyCFunction)(void (*)(void))table_sums, METH_FASTCALL, table_sums_doc},
     {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},

@@ -151,7 +151,16 @@ class ConjunctionRegistry:
         key = frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            found = self._by_terms[key] = Conjunction.of_distinct(tuple(sorted(key, key=term_order)))
+            terms = conjunction.terms
+            if len(terms) == 1 or self._by_terms.get(conjunction) is conjunction:
+                # made here, so in order already: the new term goes in its place
+                rank, at = term_order(term), len(terms)
+                while at and term_order(terms[at - 1]) > rank:
+                    at -= 1
+                ordered = (*terms[:at], term, *terms[at:])
+            else:
+                ordered = tuple(sorted(key, key=term_order))
+            found = self._by_terms[key] = Conjunction.of_distinct(ordered)
         return found
 
     def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:

@@ -10,7 +10,6 @@ the registry's conjunction numbers (:mod:`.conjunctions`); a number past an arra
 from __future__ import annotations
 
 from array import array
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -19,7 +18,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import Term
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry, Counts
 from skinnerlab.subjects.skinnerbot.merit import merit
-from skinnerlab.subjects.skinnerbot.tables import COUNT, count_rewarded
+from skinnerlab.subjects.skinnerbot.tables import COUNT, count_rewarded, table_members
 
 if TYPE_CHECKING:
     # A live predictor points back at its reinforcer (predictor.py imports this module at run
@@ -94,10 +93,10 @@ class ReinforcerState:
             return not (conjunction.term_set & self.excluded)
         return conjunction in self.larger
 
-    def in_table(self, singles: Iterable[Conjunction], larger: Iterable[Conjunction]) -> list[Conjunction]:
-        """The satisfied conjunctions (one-term and larger ones) of this reinforcer's table, in
-        order, after the null conjunction."""
-        return [NULL, *filter(self.excluded.isdisjoint, singles), *filter(self.larger.__contains__, larger)]
+    def in_table(self, registry: ConjunctionRegistry, singles: int) -> list[Conjunction]:
+        """The conjunctions of this reinforcer's table satisfied at the registry's last count (of
+        which ``singles`` were one-term ones), in order, after the null conjunction."""
+        return table_members(registry.satisfied, singles, self.excluded_numbers(registry), self.own, registry.kept)
 
     def add_larger(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> bool:
         """Start counting a larger conjunction for this reinforcer, from zero (docs/model.md R7)."""

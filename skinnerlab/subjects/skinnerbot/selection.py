@@ -51,14 +51,25 @@ class Candidate(NamedTuple):
     ahead: int
 
 
-class Moment(NamedTuple):
-    """What planning reads of the present step, gathered once per step."""
+class Moment:
+    """What planning reads of the present step, gathered once per step (a plain class: compiled,
+    its fields are read at C speed in the per-predictor loop)."""
 
-    now: frozenset[Predicate]  # true at the present step
-    ages: Mapping[Predicate, tuple[int, ...]]  # each remembered predicate's ages, youngest first
-    remembered: frozenset[Predicate]  # every predicate with a retrievable age
-    here: str  # the subject's place
-    available: frozenset[Predicate]  # the actions it can take now
+    __slots__ = ("ages", "available", "here", "now", "remembered")
+
+    def __init__(
+        self,
+        now: frozenset[Predicate],
+        ages: Mapping[Predicate, tuple[int, ...]],
+        remembered: frozenset[Predicate],
+        here: str,
+        available: frozenset[Predicate],
+    ) -> None:
+        self.now = now  # true at the present step
+        self.ages = ages  # each remembered predicate's ages, youngest first
+        self.remembered = remembered  # every predicate with a retrievable age
+        self.here = here  # the subject's place
+        self.available = available  # the actions it can take now
 
     @classmethod
     def of(cls, memory: WorkingMemory, here: str, available: frozenset[Predicate]) -> Moment:

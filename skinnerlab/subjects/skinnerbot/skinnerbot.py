@@ -128,7 +128,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
         unexpected = not successful
         triggered = unexpected or state.false_alarm_since_reward
         if triggered or parameters.grow_on == "every-reward":
-            table = state.in_table(singles, larger)
+            table = state.in_table(self.registry, len(singles))
             if triggered:
                 # The set of predictors is incomplete or wrong: look for better ones (§2.6).
                 reason = "unexpected reward" if unexpected else "after a false alarm"

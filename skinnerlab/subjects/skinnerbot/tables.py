@@ -17,7 +17,7 @@ from __future__ import annotations
 import importlib
 import os
 from array import array
-from collections.abc import Callable, Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
 from types import ModuleType
 from typing import Any, TypeVar, cast
 
@@ -34,6 +34,7 @@ __all__ = [
     "count_satisfied",
     "flagged",
     "merits",
+    "table_members",
     "table_sums",
 ]
 
@@ -85,6 +86,16 @@ def count_satisfied(
     return larger, satisfied.tobytes()
 
 
+def _selected(numbers: Sequence[int], singles: int, excluded: Collection[int], own: bytes | bytearray) -> Iterator[int]:
+    """The numbers after the first (the null conjunction's) of a count's ``numbers`` that are in a
+    table: the ``singles`` one-term conjunctions unless ``excluded``, and the larger ones where
+    ``own`` is non-zero at their number."""
+    for at in range(1, len(numbers)):
+        number = numbers[at]
+        if number not in excluded if at <= singles else number < len(own) and own[number]:
+            yield number
+
+
 def count_rewarded(
     rewarded: array[int], satisfied: bytes, singles: int, excluded: Collection[int], own: bytes | bytearray
 ) -> None:
@@ -96,14 +107,18 @@ def count_rewarded(
     numbers = array(NUMBER)
     numbers.frombytes(satisfied)
     rewarded[0] += 1
-    for at in range(1, singles + 1):
-        number = numbers[at]
-        if number not in excluded:
-            rewarded[number] += 1
-    for at in range(singles + 1, len(numbers)):
-        number = numbers[at]
-        if number < len(own) and own[number]:
-            rewarded[number] += 1
+    for number in _selected(numbers, singles, excluded, own):
+        rewarded[number] += 1
+
+
+def table_members(
+    satisfied: bytes, singles: int, excluded: Collection[int], own: bytes | bytearray, kept: list[Conjunction]
+) -> list[Conjunction]:
+    """``kept[0]`` (the null conjunction), then ``kept[number]`` for each of ``satisfied`` in the
+    table, as :func:`count_rewarded` selects them, in order."""
+    numbers = array(NUMBER)
+    numbers.frombytes(satisfied)
+    return [kept[0], *(kept[number] for number in _selected(numbers, singles, excluded, own))]
 
 
 def flagged(satisfied: bytes, flags: bytes | bytearray, kept: list[Conjunction]) -> list[Conjunction]:
@@ -208,6 +223,7 @@ PYTHON: dict[str, Callable[..., Any]] = {
     "count_satisfied": count_satisfied,
     "count_rewarded": count_rewarded,
     "flagged": flagged,
+    "table_members": table_members,
     "table_sums": table_sums,
     "best": best,
     "merits": merits,
@@ -222,6 +238,7 @@ if _module is not None:
     count_satisfied = _module.count_satisfied
     count_rewarded = _module.count_rewarded
     flagged = _module.flagged
+    table_members = _module.table_members
     table_sums = _exact(_module.table_sums, table_sums)
     best = _exact(_module.best, best)
     merits = _exact(_module.merits, merits)
