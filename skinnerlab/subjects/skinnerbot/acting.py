@@ -87,6 +87,7 @@ class Acting(Subject, Generic[P]):
         self._events: list[Record] = []
         self._t = 0
         self._can_goals: dict[Predicate, Predicate] = {}  # action → CAN(action)
+        self._orders: dict[frozenset[Predicate], list[Predicate]] = {}  # available actions, sorted
         # each CAN goal's applicable predictors this step, planned once however many request it
         self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
         for predicate in sorted(context.primary_reinforcers):
@@ -271,7 +272,9 @@ class Acting(Subject, Generic[P]):
 
     def _any_of(self, available: frozenset[Predicate]) -> Predicate:
         """An action at random (exploring, or clueless), drawn in a fixed order for reproducibility."""
-        options = sorted(available)
+        options = self._orders.get(available)
+        if options is None:  # sorted once for each set of actions the box offers
+            options = self._orders[available] = sorted(available)
         return options[self.rng.randrange(len(options))]
 
     def _best(

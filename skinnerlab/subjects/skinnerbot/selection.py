@@ -13,7 +13,7 @@ marked ``[req by N]``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -60,7 +60,7 @@ class Moment:
     def __init__(
         self,
         now: frozenset[Predicate],
-        ages: Mapping[Predicate, tuple[int, ...]],
+        ages: dict[Predicate, tuple[int, ...]],
         remembered: frozenset[Predicate],
         here: str,
         available: frozenset[Predicate],
@@ -180,9 +180,9 @@ class Planner:
 
     def _solve(
         self,
-        terms: Sequence[tuple[Predicate, int | None, int]],
+        terms: tuple[tuple[Predicate, int | None, int], ...],
         d: int,
-        index: Mapping[Predicate, tuple[int, ...]],
+        index: dict[Predicate, tuple[int, ...]],
         now: frozenset[Predicate],
         here: str,
     ) -> Predicate | None:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Iterable, Mapping
-from typing import NamedTuple
 
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
@@ -24,15 +23,20 @@ __all__ = ["WorkingMemory"]
 _NOW, _PREV, _PAST, _FUT = TemporalTag.NOW, TemporalTag.PREV, TemporalTag.PAST, TemporalTag.FUT
 
 
-class _Fact(NamedTuple):
-    """A predicate with its persistence and its four temporal terms."""
+class _Fact:
+    """A predicate with its name, its persistence and its four temporal terms (a plain class:
+    compiled, its fields are read at C speed in the per-step loops)."""
 
-    predicate: Predicate
-    keep: int
-    now: Term
-    prev: Term
-    past: Term
-    fut: Term
+    __slots__ = ("fut", "keep", "name", "now", "past", "predicate", "prev")
+
+    def __init__(self, predicate: Predicate, keep: int) -> None:
+        self.predicate = predicate
+        self.name = predicate.name
+        self.keep = keep
+        self.now = Term(predicate, _NOW)
+        self.prev = Term(predicate, _PREV)
+        self.past = Term(predicate, _PAST)
+        self.fut = Term(predicate, _FUT)
 
 
 class WorkingMemory:
@@ -56,14 +60,8 @@ class WorkingMemory:
         """What working memory needs of a predicate, made once: its persistence and its terms."""
         fact = self._facts.get(predicate)
         if fact is None:
-            fact = self._facts[predicate] = _Fact(
-                predicate,
-                self.persistence.get(predicate.name, self.default_persistence),
-                Term(predicate, _NOW),
-                Term(predicate, _PREV),
-                Term(predicate, _PAST),
-                Term(predicate, _FUT),
-            )
+            keep = self.persistence.get(predicate.name, self.default_persistence)
+            fact = self._facts[predicate] = _Fact(predicate, keep)
         return fact
 
     def keep(self, predicate: Predicate) -> int:
@@ -76,7 +74,7 @@ class WorkingMemory:
         """Start a new step with what is true now (sensory and internal predicates)."""
         present = frozenset(predicates)
         self.history.appendleft(present)
-        self._steps.appendleft(tuple(map(self._fact, present)))
+        self._steps.appendleft(tuple([self._fact(predicate) for predicate in present]))
         self.actions.appendleft(None)
         self._ages = self._remembered = None
 
@@ -110,7 +108,7 @@ class WorkingMemory:
 
     def _set_present(self, present: frozenset[Predicate]) -> None:
         self.history[0] = present
-        self._steps[0] = tuple(map(self._fact, present))  # in the new set's order
+        self._steps[0] = tuple([self._fact(predicate) for predicate in present])  # in the new set's order
 
     # -- reading --------------------------------------------------------------------------------
 
@@ -179,6 +177,6 @@ class WorkingMemory:
                     if age <= fact.keep:
                         add(fact.past)
         for fact in steps[0]:
-            if fact.predicate.name == location:
+            if fact.name == location:
                 add(fact.fut)
         return found
