@@ -200,7 +200,7 @@ class Acting(Subject, Generic[P]):
     def _count(self, t: int, observation: Observation) -> None:
         """Count the step that just ended: the conjunctions that held, the reinforcers that
         followed, and each predictor that applied, a success or a false alarm (§2.3, §2.6)."""
-        terms = {term for term in self.memory.retrospective_terms(PLACE) if term.predicate.name != CAN}
+        terms = self.memory.retrospective_terms(PLACE, leave_out=CAN)
         registry = self.registry
         singles, larger = registry.count(terms)
         received = [s for s in self.reinforcers.values() if self._received(s, observation)]
@@ -297,7 +297,7 @@ class Acting(Subject, Generic[P]):
             for state in goals[level]:
                 for predictor in state.predictors:
                     needed, recalled = predictor.prerequisites
-                    if not needed <= now or not recalled <= remembered:
+                    if (needed and not needed <= now) or (recalled and not recalled <= remembered):
                         continue  # a stimulus it needs is absent: no plan can satisfy it
                     action, block, ahead = planner.plan_checked(predictor.conjunction, moment)
                     if action is not None:

@@ -32,6 +32,7 @@ class LivePredictor:
     alive: bool = True
     # the stimuli it needs true now and remembered, whatever the plan (selection's quick test)
     prerequisites: tuple[frozenset[Predicate], frozenset[Predicate]] = (frozenset(), frozenset())
+    _text: str = field(default="", init=False, repr=False)  # the rule as printed, made at its first record
 
     def __post_init__(self) -> None:
         self.recent = deque(maxlen=self.window_size)
@@ -51,11 +52,14 @@ class LivePredictor:
 
     def record(self, t: int, event: Literal["created", "deleted", "snapshot"], reason: str = "") -> PredictorRecord:
         """A trace record of this predictor now."""
+        text = self._text
+        if not text:
+            text = self._text = str(Predictor(self.reinforcer.predicate, self.conjunction))
         return PredictorRecord.model_construct(
             t=t,
             event=event,
             id=self.id,
-            text=str(Predictor(self.reinforcer.predicate, self.conjunction)),
+            text=text,
             consequent=str(self.reinforcer.predicate),
             applications=self.applications,
             successes=self.successes,

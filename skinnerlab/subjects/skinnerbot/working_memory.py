@@ -152,31 +152,44 @@ class WorkingMemory:
         """Whether ``predicate`` was true exactly ``age`` steps ago and is still remembered."""
         return age in self.ages(predicate)
 
-    def retrospective_terms(self, location: str = "AT") -> set[Term]:
+    def retrospective_terms(self, location: str = "AT", leave_out: str = "") -> set[Term]:
         """The terms that held at the previous step ``t = T−1``, seen from now (docs/model.md R2).
 
         ``p`` (now) if p was true at T−1, ``p:prev`` if at T−2, ``p:past`` if at T−2 or earlier
         and still remembered, and ``AT(x):fut`` if AT(x) is true now (``:fut`` only for AT, whose
-        future the subject controls).
+        future the subject controls). With ``leave_out``, the terms of predicates of that name are
+        left out (the learner's own CAN goals), the others collected again in the order of the
+        whole set, which is the order every later pass sees.
         """
         steps = self._steps
         if len(steps) < 2:
             return set()
         found: set[Term] = set()
+        left_out: set[Term] = set()
         add = found.add
         for fact in steps[1]:
             if fact.keep >= 1:
                 add(fact.now)
+                if fact.name == leave_out:
+                    left_out.add(fact.now)
         if len(steps) > 2:
             for fact in steps[2]:
                 if fact.keep >= 2:
                     add(fact.prev)
                     add(fact.past)
+                    if fact.name == leave_out:
+                        left_out.update((fact.prev, fact.past))
             for age in range(3, len(steps)):
                 for fact in steps[age]:
                     if age <= fact.keep:
                         add(fact.past)
+                        if fact.name == leave_out:
+                            left_out.add(fact.past)
         for fact in steps[0]:
             if fact.name == location:
                 add(fact.fut)
+                if fact.name == leave_out:
+                    left_out.add(fact.fut)
+        if leave_out:
+            return {term for term in found if term not in left_out}
         return found
