@@ -334,6 +334,16 @@ static inline int is_one_of(Py_ssize_t number, const Py_ssize_t *left_out, Py_ss
     return 0;
 }
 
+/* Appends kept[number] to the list `found`; -1 and an error set if there is none, or on failure. */
+static int append_kept(PyObject *found, PyObject *kept, uint32_t number)
+{
+    if ((Py_ssize_t)number >= PyList_GET_SIZE(kept)) {
+        PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of those kept");
+        return -1;
+    }
+    return PyList_Append(found, PyList_GET_ITEM(kept, number));
+}
+
 /* The conjunctions of one reinforcer's table among those of a count: `satisfied` (uint32 numbers,
    as count_satisfied returns them: null, singles, larger), of which the `singles` after the null
    one are one-term conjunctions, in the table unless excluded, and the rest larger ones, in it
@@ -429,10 +439,7 @@ static PyObject *table_members(PyObject *module, PyObject *const *args, Py_ssize
         if (at > 0 && !selected(&selection, at, &number)) {
             continue;
         }
-        if ((Py_ssize_t)number >= PyList_GET_SIZE(kept)) {
-            PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of those kept");
-            Py_CLEAR(found);
-        } else if (PyList_Append(found, PyList_GET_ITEM(kept, number)) < 0) {
+        if (append_kept(found, kept, number) < 0) {
             Py_CLEAR(found);
         }
     }
@@ -467,10 +474,7 @@ static PyObject *flagged(PyObject *module, PyObject *const *args, Py_ssize_t nar
         if ((Py_ssize_t)number >= flags.len || !flag[number]) {
             continue;
         }
-        if ((Py_ssize_t)number >= PyList_GET_SIZE(kept)) {
-            PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of those kept");
-            Py_CLEAR(found);
-        } else if (PyList_Append(found, PyList_GET_ITEM(kept, number)) < 0) {
+        if (append_kept(found, kept, number) < 0) {
             Py_CLEAR(found);
         }
     }
