@@ -18,7 +18,7 @@ from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import TemporalTag, Term
 from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied, flagged
 
-__all__ = ["NULL", "ConjunctionRegistry", "Counts", "term_order"]
+__all__ = ["NULL", "ConjunctionRegistry", "Counts", "reach", "term_order"]
 
 #: The null conjunction: satisfied at every step; its reward rate is the reinforcer's base rate.
 NULL = Conjunction(())
@@ -37,6 +37,16 @@ def term_order(term: Term) -> tuple[int, str]:
     return found
 
 
+def reach(values: array[int] | bytearray, size: int) -> None:
+    """Extend ``values`` with zeros to at least ``size`` items (a number past the end reads 0)."""
+    missing = size - len(values)
+    if missing > 0:
+        if isinstance(values, bytearray):
+            values.extend(bytes(missing))
+        else:
+            values.frombytes(bytes(values.itemsize * missing))
+
+
 class Counts(MutableMapping[Conjunction, int]):
     """Counts kept by conjunction number, read and written by conjunction, as a ``Counter`` is: a
     conjunction not counted reads 0, and only non-zero counts are listed (for tests and inspection;
@@ -53,10 +63,8 @@ class Counts(MutableMapping[Conjunction, int]):
 
     def __setitem__(self, conjunction: Conjunction, value: int) -> None:
         number = self._numbers[conjunction]  # only a kept conjunction has a place
-        values = self._values
-        if number >= len(values):
-            values.frombytes(bytes(values.itemsize * (number + 1 - len(values))))
-        values[number] = value
+        reach(self._values, number + 1)
+        self._values[number] = value
 
     def __delitem__(self, conjunction: Conjunction) -> None:
         self[conjunction] = 0
@@ -151,16 +159,7 @@ class ConjunctionRegistry:
         key = frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            terms = conjunction.terms
-            if len(terms) == 1 or self._by_terms.get(conjunction) is conjunction:
-                # made here, so in order already: the new term goes in its place
-                rank, at = term_order(term), len(terms)
-                while at and term_order(terms[at - 1]) > rank:
-                    at -= 1
-                ordered = (*terms[:at], term, *terms[at:])
-            else:
-                ordered = tuple(sorted(key, key=term_order))
-            found = self._by_terms[key] = Conjunction.of_distinct(ordered)
+            found = self._by_terms[key] = Conjunction.of_distinct(tuple(sorted(key, key=term_order)))
         return found
 
     def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:

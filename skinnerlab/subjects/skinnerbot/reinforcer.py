@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Literal
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import Term
-from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry, Counts
+from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry, Counts, reach
 from skinnerlab.subjects.skinnerbot.merit import merit
 from skinnerlab.subjects.skinnerbot.tables import COUNT, count_rewarded, table_members
 
@@ -50,6 +50,7 @@ class ReinforcerState:
     #: non-zero at the number of each of them, and of the null conjunction (0), in every table
     own: bytearray = field(default_factory=lambda: bytearray(b"\x01"))
     numbers: dict[Conjunction, int] = field(default_factory=dict)  # the registry's, once it counts
+    excluded_kept: tuple[int, ...] = ()  # the numbers of its excluded terms' singles (excluded_numbers)
     predictors: list[LivePredictor] = field(default_factory=list)
     deleted: dict[Conjunction, int] = field(default_factory=dict)  # conjunction → step its predictor went
     false_alarm_since_reward: bool = False
@@ -105,25 +106,26 @@ class ReinforcerState:
         registry.add(conjunction)
         self.larger.add(conjunction)
         number = registry.numbers[conjunction]
-        own, baseline = self.own, self.baseline_counts
-        if number >= len(own):
-            own.extend(bytes(number + 1 - len(own)))
-        own[number] = 1
-        if number >= len(baseline):
-            baseline.frombytes(bytes(baseline.itemsize * (number + 1 - len(baseline))))
-        baseline[number] = registry.counts[number]
+        reach(self.own, number + 1)
+        reach(self.baseline_counts, number + 1)
+        self.own[number] = 1
+        self.baseline_counts[number] = registry.counts[number]
         return True
 
     def count_reward(self, registry: ConjunctionRegistry, singles: int) -> None:
         """The reinforcer followed the conjunctions of the registry's last count, of which
         ``singles`` were one-term ones: count it for those of its table (§2.3)."""
         self.received_count += 1
-        rewards = self.reward_counts
-        if len(rewards) < len(registry.counts):
-            rewards.frombytes(bytes(rewards.itemsize * (len(registry.counts) - len(rewards))))
-        count_rewarded(rewards, registry.satisfied, singles, self.excluded_numbers(registry), self.own)
+        reach(self.reward_counts, len(registry.counts))
+        count_rewarded(self.reward_counts, registry.satisfied, singles, self.excluded_numbers(registry), self.own)
 
     def excluded_numbers(self, registry: ConjunctionRegistry) -> tuple[int, ...]:
-        """The numbers of the one-term conjunctions of its excluded terms, those kept so far."""
-        singles = registry.single_of
-        return tuple(registry.numbers[c] for c in map(singles, self.excluded) if c is not None)
+        """The numbers of the one-term conjunctions of its excluded terms, those kept so far
+        (looked up until all are kept: a number never changes)."""
+        found = self.excluded_kept
+        if len(found) < len(self.excluded):
+            singles = registry.single_of
+            found = self.excluded_kept = tuple(
+                registry.numbers[c] for c in map(singles, self.excluded) if c is not None
+            )
+        return found

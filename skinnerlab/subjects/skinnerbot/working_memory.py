@@ -53,6 +53,7 @@ class WorkingMemory:
         # these instead of looking each predicate up)
         self._steps: deque[tuple[_Fact, ...]] = deque(maxlen=self.depth)
         self._facts: dict[Predicate, _Fact] = {}
+        self._terms_named: dict[str, set[Term]] = {}  # the terms of every fact made, by predicate name
         self._ages: dict[Predicate, tuple[int, ...]] | None = None  # rebuilt once per step
         self._remembered: frozenset[Predicate] | None = None  # its keys, for subset tests
 
@@ -62,6 +63,8 @@ class WorkingMemory:
         if fact is None:
             keep = self.persistence.get(predicate.name, self.default_persistence)
             fact = self._facts[predicate] = _Fact(predicate, keep)
+            named = self._terms_named.setdefault(fact.name, set())
+            named.update((fact.now, fact.prev, fact.past, fact.fut))
         return fact
 
     def keep(self, predicate: Predicate) -> int:
@@ -165,31 +168,23 @@ class WorkingMemory:
         if len(steps) < 2:
             return set()
         found: set[Term] = set()
-        left_out: set[Term] = set()
         add = found.add
         for fact in steps[1]:
             if fact.keep >= 1:
                 add(fact.now)
-                if fact.name == leave_out:
-                    left_out.add(fact.now)
         if len(steps) > 2:
             for fact in steps[2]:
                 if fact.keep >= 2:
                     add(fact.prev)
                     add(fact.past)
-                    if fact.name == leave_out:
-                        left_out.update((fact.prev, fact.past))
             for age in range(3, len(steps)):
                 for fact in steps[age]:
                     if age <= fact.keep:
                         add(fact.past)
-                        if fact.name == leave_out:
-                            left_out.add(fact.past)
         for fact in steps[0]:
             if fact.name == location:
                 add(fact.fut)
-                if fact.name == leave_out:
-                    left_out.add(fact.fut)
-        if leave_out:
-            return {term for term in found if term not in left_out}
-        return found
+        if not leave_out:
+            return found
+        left_out: set[Term] | frozenset[Term] = self._terms_named.get(leave_out, frozenset())
+        return {term for term in found if term not in left_out}
