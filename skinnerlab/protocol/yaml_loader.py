@@ -63,7 +63,7 @@ class CoreSchemaLoader(yaml.SafeLoader):
 
         def peek_event(self) -> yaml.Event: ...
 
-    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
         event = self.peek_event()
         if isinstance(event, yaml.AliasEvent):
             node = super().compose_node(parent, index)
