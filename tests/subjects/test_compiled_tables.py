@@ -83,15 +83,15 @@ def _count_both(registry: ConjunctionRegistry, terms: set[Term], python: array[i
     singles = [registry.single(term) for term in terms]  # kept first, as ConjunctionRegistry.count does
     for counts in (python, compiled):
         counts.extend([0] * (len(registry.counts) - len(counts)))
-    parts = (registry._index, registry._rests, registry._term_ids, registry.numbers)
-    expected, expected_numbers = tables.PYTHON["count_satisfied"](terms, singles, *parts, python)
-    found, numbers = COMPILED.count_satisfied(terms, singles, *parts, compiled)
-    assert found == expected
-    assert [id(c) for c in found] == [id(c) for c in expected]  # the same objects, in the same order
-    assert numbers == expected_numbers
+    parts = (registry._buckets, registry._term_ids, registry.numbers)
+    expected = tables.PYTHON["count_satisfied"](terms, singles, *parts, python)
+    numbers = COMPILED.count_satisfied(terms, singles, *parts, compiled)
+    assert numbers == expected
     assert compiled == python
     counted = array(tables.NUMBER, numbers)
-    assert list(counted) == [0, *(registry.numbers[c] for c in [*singles, *found])]
+    larger = [c for c in registry.kept if len(c) > 1 and c.term_set <= terms]
+    assert sorted(counted[1 + len(singles) :]) == sorted(registry.numbers[c] for c in larger)
+    assert list(counted[: 1 + len(singles)]) == [0, *(registry.numbers[c] for c in singles)]
 
 
 @needs_compiled
@@ -242,23 +242,29 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
     assert COMPILED is not None
     counts = array("q", [0])
     with pytest.raises(TypeError):
-        COMPILED.count_satisfied(set(), [], {}, {}, {}, {}, counts, None)
+        COMPILED.count_satisfied(set(), [], {}, {}, {}, counts, None)
     with pytest.raises(TypeError, match="set"):
-        COMPILED.count_satisfied([], [], {}, {}, {}, {}, counts)
+        COMPILED.count_satisfied([], [], {}, {}, {}, counts)
     with pytest.raises(TypeError, match="array"):
-        COMPILED.count_satisfied(set(), [], {}, {}, {}, {}, array("i", [0]))
+        COMPILED.count_satisfied(set(), [], {}, {}, {}, array("i", [0]))
     with pytest.raises(TypeError, match="array"):
         COMPILED.table_sums(b"", (), [0], counts, counts)
     with pytest.raises(ValueError, match="at most 8"):
         COMPILED.table_sums(b"", tuple(range(9)), counts, counts, counts)
     with pytest.raises(TypeError):
         COMPILED.best((), 0.0, 0.0, {}, counts, counts, counts)
-    with pytest.raises(ValueError, match="one length"):
-        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [NULL]}, {TERMS[0]: []}, {}, {}, counts)
-    with pytest.raises(TypeError, match="uint32"):
-        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [NULL]}, {TERMS[0]: [b"abc"]}, {}, {}, counts)
+    a_bucket = {TERMS[0]: bytearray(array(tables.NUMBER, [0, 1, 0]).tobytes())}
+    with pytest.raises(TypeError, match="bytearray"):
+        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [b"abc"]}, {}, {}, counts)
+    with pytest.raises(ValueError, match="whole uint32"):
+        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: a_bucket[TERMS[0]][:-1]}, {}, {}, counts)
+    with pytest.raises(ValueError, match="past its end"):  # a record that says it has more terms than it holds
+        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: a_bucket[TERMS[0]][:-4]}, {}, {}, counts)
+    with pytest.raises(ValueError, match="past its end"):
+        broken = bytearray(array(tables.NUMBER, [0, 7, 0]).tobytes())
+        COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: broken}, {}, {}, counts)
     with pytest.raises(KeyError):
-        COMPILED.count_satisfied(set(), [Conjunction((TERMS[0],))], {}, {}, {}, {}, counts)
+        COMPILED.count_satisfied(set(), [Conjunction((TERMS[0],))], {}, {}, {}, counts)
     with pytest.raises(IndexError):
         COMPILED.count_rewarded(array("q"), bytes(8), 1, (), b"")
     with pytest.raises(IndexError):

@@ -23,12 +23,14 @@ def test_each_satisfied_conjunction_is_counted_once_per_step() -> None:
     assert registry.add(pair)
     assert registry.add(triple)
     assert not registry.add(pair)  # kept once
-    singles, larger = registry.count({A, B, D})
+    singles = registry.count({A, B, D})
+    larger = registry.larger_satisfied()
     assert sorted(map(str, singles)) == sorted(map(str, (A, B, D)))
     assert sorted(larger, key=str) == sorted([pair, triple], key=str)
     assert [registry.satisfied_count[c] for c in (NULL, registry.single(A), pair, triple)] == [1, 1, 1, 1]
     # A and B hold, D does not: the pair counts, the triple does not.
-    singles, larger = registry.count({A, B, E})
+    singles = registry.count({A, B, E})
+    larger = registry.larger_satisfied()
     assert larger == [pair]
     assert registry.satisfied_count[pair] == 2
     assert registry.satisfied_count[triple] == 1
@@ -50,7 +52,8 @@ def test_a_larger_conjunction_counts_only_when_all_its_terms_held() -> None:
     pair = registry.joined(registry.single(A), B)
     registry.add(pair)
     for terms in ({A}, {B}, {D, E}, set(), {A, D}):
-        assert registry.count(terms)[1] == []
+        registry.count(terms)
+        assert registry.larger_satisfied() == []
     assert registry.satisfied_count[pair] == 0
     registry.count({A, B, D, E})
     assert registry.satisfied_count[pair] == 1
@@ -65,7 +68,8 @@ def test_each_count_lists_the_watched_conjunctions_it_satisfied_in_its_order() -
     registry.watch(pair)
     registry.watch(Conjunction((E,)))  # not kept yet: E has never held
     registry.watch(NULL)
-    _, larger = registry.count({A, B})
+    registry.count({A, B})
+    larger = registry.larger_satisfied()
     assert larger == [pair] and registry.watched_now() == [NULL, pair]
     registry.count({A, B, E})
     assert registry.watched_now() == [NULL, registry.single(E), pair]
@@ -110,7 +114,8 @@ def test_the_index_never_misses_a_conjunction(operations: list[tuple[str, set]])
             expected.setdefault(key, 0)
             continue
         steps += 1
-        singles, larger = registry.count(set(terms))
+        singles = registry.count(set(terms))
+        larger = registry.larger_satisfied()
         satisfied = {k for k in kept if k <= key}
         for k in satisfied:
             expected[k] += 1

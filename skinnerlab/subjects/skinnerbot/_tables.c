@@ -140,20 +140,27 @@ static int append_number(Numbers *numbers, Py_ssize_t number)
 }
 
 PyDoc_STRVAR(count_satisfied_doc,
-             "count_satisfied(terms, singles, index, rests, term_ids, numbers, counts) -> (list, bytes)\n\n"
+             "count_satisfied(terms, singles, buckets, term_ids, numbers, counts) -> bytes\n\n"
              "Count one step at which exactly the set `terms` held, in the array('q') `counts`: number 0 "
              "(the null conjunction), each of the list `singles` (by its number in `numbers`), and each "
-             "conjunction of index[term], for each term of `terms`, whose other terms all held. Returns "
-             "those larger conjunctions, in that order, and the numbers counted as uint32s (native order). "
-             "rests[term] holds, in step with index[term], each conjunction's number and then its other "
-             "terms' numbers in `term_ids` (uint32s).");
+             "conjunction of buckets[term], for each term of `terms`, whose other terms all held. Returns "
+             "the numbers counted, in that order, as uint32s (native order). A bucket is a bytearray of "
+             "uint32 records, one for each conjunction indexed under the term: its number, how many other "
+             "terms it has, and their numbers in `term_ids`.");
 
-/* Whether every term numbered in `rest` (uint32s) is marked in `held` (words of bits). */
-static int all_held(const char *rest, Py_ssize_t length, const uint64_t *held, size_t words)
+/* The uint32 at `bytes` (read whole, wherever it is aligned). */
+static inline uint32_t word_at(const char *bytes)
 {
-    for (Py_ssize_t at = 0; at + 4 <= length; at += 4) {
-        uint32_t id;
-        memcpy(&id, rest + at, 4);
+    uint32_t word;
+    memcpy(&word, bytes, 4);
+    return word;
+}
+
+/* Whether every term numbered in `ids` (`size` uint32s) is marked in `held` (words of bits). */
+static int all_held(const char *ids, uint32_t size, const uint64_t *held, size_t words)
+{
+    for (uint32_t at = 0; at < size; at++) {
+        uint32_t id = word_at(ids + 4 * (size_t)at);
         if ((size_t)(id >> 6) >= words || !((held[id >> 6] >> (id & 63)) & 1)) {
             return 0;
         }
@@ -190,75 +197,82 @@ static int mark_held(PyObject *terms, PyObject *term_ids, uint64_t *held, size_t
     return PyErr_Occurred() ? -1 : 0;
 }
 
-/* Appends to `found` each conjunction of index[term], for each of `terms`, whose rest all held,
-   counting it and noting its number; -1 and an error set on failure. */
-static int find_larger(PyObject *terms, PyObject *index, PyObject *rests, const uint64_t *held, size_t words,
-                       PyObject *found, Py_buffer *counts, Numbers *satisfied)
+/* Counts each conjunction of one bucket (`size` bytes of records) whose other terms all held, noting
+   its number; -1 and an error set on failure. The records are read in place: nothing here runs
+   Python code, so the bytearray cannot change under the loop. */
+static int count_bucket(const char *records, Py_ssize_t size, const uint64_t *held, size_t words,
+                        Py_buffer *counts, Numbers *satisfied)
+{
+    if (size % 4 != 0) {
+        PyErr_SetString(PyExc_ValueError, "a bucket must be whole uint32 records");
+        return -1;
+    }
+    Py_ssize_t words_left = size / 4;
+    while (words_left > 0) {
+        uint32_t others = words_left < 2 ? 0 : word_at(records + 4);
+        if (words_left < 2 || (Py_ssize_t)others > words_left - 2) {
+            PyErr_SetString(PyExc_ValueError, "a bucket's record runs past its end");
+            return -1;
+        }
+        uint32_t number = word_at(records);
+        if (all_held(records + 8, others, held, words) &&
+            (increment(counts, number) < 0 || append_number(satisfied, number) < 0)) {
+            return -1;
+        }
+        records += 4 * (2 + (size_t)others);
+        words_left -= 2 + (Py_ssize_t)others;
+    }
+    return 0;
+}
+
+/* Counts the conjunctions of buckets[term], for each of `terms`, whose other terms all held; -1
+   and an error set on failure. */
+static int count_larger(PyObject *terms, PyObject *buckets, const uint64_t *held, size_t words, Py_buffer *counts,
+                        Numbers *satisfied)
 {
     PyObject *term, *iterator = PyObject_GetIter(terms);
     if (iterator == NULL) {
         return -1;
     }
     while ((term = PyIter_Next(iterator)) != NULL) {
-        PyObject *bucket = PyDict_GetItemWithError(index, term); /* borrowed */
-        PyObject *rest = bucket == NULL ? NULL : PyDict_GetItemWithError(rests, term);
+        PyObject *bucket = PyDict_GetItemWithError(buckets, term); /* borrowed */
         Py_DECREF(term); /* the set holds it, and nothing here changes the set */
-        if (bucket == NULL || rest == NULL) {
+        if (bucket == NULL) {
             if (PyErr_Occurred()) {
-                break;
-            }
-            if (bucket != NULL) {
-                PyErr_SetString(PyExc_ValueError, "a bucket of the index has no rests");
                 break;
             }
             continue;
         }
-        if (!PyList_Check(bucket) || !PyList_Check(rest) || PyList_GET_SIZE(bucket) != PyList_GET_SIZE(rest)) {
-            PyErr_SetString(PyExc_ValueError, "a bucket and its rests must be lists of one length");
+        if (!PyByteArray_Check(bucket)) {
+            PyErr_SetString(PyExc_TypeError, "a bucket must be a bytearray of uint32 records");
             break;
         }
-        Py_ssize_t size = PyList_GET_SIZE(bucket);
-        for (Py_ssize_t i = 0; i < size; i++) {
-            PyObject *others = PyList_GET_ITEM(rest, i);
-            if (!PyBytes_Check(others) || PyBytes_GET_SIZE(others) < 4 || PyBytes_GET_SIZE(others) % 4 != 0) {
-                PyErr_SetString(PyExc_TypeError, "a rest must be bytes of uint32 numbers, the conjunction's first");
-                goto failed;
-            }
-            const char *numbers = PyBytes_AS_STRING(others);
-            if (!all_held(numbers + 4, PyBytes_GET_SIZE(others) - 4, held, words)) {
-                continue;
-            }
-            uint32_t number;
-            memcpy(&number, numbers, 4);
-            if (PyList_Append(found, PyList_GET_ITEM(bucket, i)) < 0 || increment(counts, number) < 0 ||
-                append_number(satisfied, number) < 0) {
-                goto failed;
-            }
+        if (count_bucket(PyByteArray_AS_STRING(bucket), PyByteArray_GET_SIZE(bucket), held, words, counts,
+                         satisfied) < 0) {
+            break;
         }
     }
-failed:
     Py_DECREF(iterator);
     return PyErr_Occurred() ? -1 : 0;
 }
 
 static PyObject *count_satisfied(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("count_satisfied", args, nargs, 7, 1, 2, 6) < 0) {
+    if (check_arguments("count_satisfied", args, nargs, 6, 1, 2, 5) < 0) {
         return NULL;
     }
-    PyObject *terms = args[0], *singles = args[1], *index = args[2], *rests = args[3], *term_ids = args[4];
-    PyObject *numbers = args[5];
+    PyObject *terms = args[0], *singles = args[1], *buckets = args[2], *term_ids = args[3], *numbers = args[4];
     if (!PyAnySet_Check(terms)) {
         PyErr_SetString(PyExc_TypeError, "terms must be a set");
         return NULL;
     }
     Py_buffer counts;
-    if (counts_of(args[6], &counts, 1, "counts") < 0) {
+    if (counts_of(args[5], &counts, 1, "counts") < 0) {
         return NULL;
     }
     Numbers satisfied = {.items = NULL, .size = 0, .capacity = 256};
     satisfied.items = satisfied.on_stack;
-    PyObject *found = NULL, *result = NULL;
+    PyObject *result = NULL;
     /* the terms that held, as bits by their numbers */
     size_t words = (size_t)PyDict_GET_SIZE(term_ids) / 64 + 1;
     uint64_t on_stack[32];
@@ -278,18 +292,12 @@ static PyObject *count_satisfied(PyObject *module, PyObject *const *args, Py_ssi
             goto done;
         }
     }
-    found = PyList_New(0);
-    if (found == NULL || mark_held(terms, term_ids, held, words) < 0 ||
-        find_larger(terms, index, rests, held, words, found, &counts, &satisfied) < 0) {
+    if (mark_held(terms, term_ids, held, words) < 0 ||
+        count_larger(terms, buckets, held, words, &counts, &satisfied) < 0) {
         goto done;
     }
-    PyObject *bytes = PyBytes_FromStringAndSize((const char *)satisfied.items, satisfied.size * 4);
-    if (bytes != NULL) {
-        result = PyTuple_Pack(2, found, bytes);
-        Py_DECREF(bytes);
-    }
+    result = PyBytes_FromStringAndSize((const char *)satisfied.items, satisfied.size * 4);
 done:
-    Py_XDECREF(found);
     if (held != NULL && held != on_stack) {
         PyMem_Free(held);
     }

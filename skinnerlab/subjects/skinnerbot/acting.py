@@ -202,11 +202,11 @@ class Acting(Subject, Generic[P]):
         followed, and each predictor that applied, a success or a false alarm (§2.3, §2.6)."""
         terms = self.memory.retrospective_terms(PLACE, leave_out=CAN)
         registry = self.registry
-        singles, larger = registry.count(terms)
+        singles = registry.count(terms)
         received = [s for s in self.reinforcers.values() if self._received(s, observation)]
         got = {state.predicate for state in received}
         if received:
-            self._tabulate(received, singles, larger)
+            self._tabulate(received, singles)
         successes: dict[Predicate, list[LivePredictor]] = {}
         by_conjunction = self.by_conjunction
         for conjunction in registry.watched_now():  # the satisfied conjunctions that predictors use
@@ -223,12 +223,13 @@ class Acting(Subject, Generic[P]):
                     state.false_alarm_since_reward = True
                     self._false_alarm(predictor, t)
         if received:
-            self._reinforced(received, successes, singles, larger, t)
+            self._reinforced(received, successes, singles, t)
 
     # -- where learning hooks in (a fixed set learns nothing) -------------------------------------
 
-    def _tabulate(self, received: list[ReinforcerState], singles: list[Conjunction], larger: list[Conjunction]) -> None:
-        """Count, in the tables of each reinforcer that arrived, the conjunctions that held (§2.3)."""
+    def _tabulate(self, received: list[ReinforcerState], singles: list[Conjunction]) -> None:
+        """Count, in the tables of each reinforcer that arrived, the conjunctions that held (§2.3):
+        ``singles`` are the one-term ones; the registry's last count numbers them all."""
 
     def _false_alarm(self, predictor: LivePredictor, t: int) -> None:
         """``predictor`` applied (counted already) and its reinforcer did not follow (§2.6, §2.1.2)."""
@@ -238,7 +239,6 @@ class Acting(Subject, Generic[P]):
         received: list[ReinforcerState],
         successes: dict[Predicate, list[LivePredictor]],
         singles: list[Conjunction],
-        larger: list[Conjunction],
         t: int,
     ) -> None:
         """The reinforcers that arrived, each with its predictors that foretold it (§2.3, §2.4, §2.6)."""

@@ -95,11 +95,12 @@ class ConjunctionRegistry:
         #: the numbers of the conjunctions satisfied at the last count (uint32s: null, singles, larger)
         self.satisfied: bytes = b""
         self._single: dict[Term, Conjunction] = {}
-        self._index: dict[Term, list[Conjunction]] = {}
-        # each bucket entry's number and other terms, in step, as numbers (what the compiled count reads)
-        self._rests: dict[Term, list[bytes]] = {}
+        self._singles_counted = 0  # how many of the satisfied were one-term conjunctions
+        # the conjunctions indexed under each term, as uint32 records (number, how many other
+        # terms, their numbers in _term_ids): what the count reads (tables.count_satisfied)
+        self._buckets: dict[Term, bytearray] = {}
         self._term_ids: dict[Term, int] = {}
-        self._size: dict[Term, int] = {}
+        self._size: dict[Term, int] = {}  # how many conjunctions each bucket holds
         self._by_terms: dict[frozenset[Term], Conjunction] = {}
         self._joined: dict[Conjunction, dict[Term, Conjunction]] = {}  # conjunction → term → joined
 
@@ -198,27 +199,35 @@ class ConjunctionRegistry:
             ):
                 key, key_count, key_size = term, count, size
         assert key is not None, "a kept conjunction has two or more terms"
-        self._index.setdefault(key, []).append(conjunction)
         ids = self._term_ids
         others = [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key]
-        rest = array(NUMBER, [number, *others])
-        self._rests.setdefault(key, []).append(rest.tobytes())
+        record = array(NUMBER, [number, len(others), *others]).tobytes()
+        bucket = self._buckets.get(key)
+        if bucket is None:
+            self._buckets[key] = bytearray(record)
+        else:
+            bucket += record
         self._size[key] = self._size.get(key, 0) + 1
         return True
 
-    def count(self, terms: set[Term]) -> tuple[list[Conjunction], list[Conjunction]]:
-        """Count one step at which exactly ``terms`` held.
+    def count(self, terms: set[Term]) -> list[Conjunction]:
+        """Count one step at which exactly ``terms`` held; returns their one-term conjunctions.
 
-        Returns the satisfied one-term conjunctions and the satisfied larger ones; the null
-        conjunction, satisfied at every step, is counted too. Their numbers are left in
-        :attr:`satisfied`, for the reinforcers' tables.
+        The null conjunction, satisfied at every step, and the larger conjunctions all of whose
+        terms held are counted too. The numbers of all those satisfied are left in
+        :attr:`satisfied`, for the reinforcers' tables (the larger ones as conjunctions:
+        :meth:`larger_satisfied`).
         """
         known, single = self._single, self.single
         singles = [known.get(term) or single(term) for term in terms]
-        larger, self.satisfied = count_satisfied(
-            terms, singles, self._index, self._rests, self._term_ids, self.numbers, self.counts
-        )
-        return singles, larger
+        self.satisfied = count_satisfied(terms, singles, self._buckets, self._term_ids, self.numbers, self.counts)
+        self._singles_counted = len(singles)
+        return singles
+
+    def larger_satisfied(self) -> list[Conjunction]:
+        """The conjunctions of two or more terms satisfied at the last count, in its order."""
+        kept, numbers = self.kept, array(NUMBER, self.satisfied)
+        return [kept[number] for number in numbers[1 + self._singles_counted :]]
 
     def __len__(self) -> int:
         return len(self.counts)

@@ -71,7 +71,7 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
 
     # -- counting (§2.3) --------------------------------------------------------------------------
 
-    def _tabulate(self, received: list[ReinforcerState], singles: list[Conjunction], larger: list[Conjunction]) -> None:
+    def _tabulate(self, received: list[ReinforcerState], singles: list[Conjunction]) -> None:
         registry, count = self.registry, len(singles)
         for state in received:
             state.count_reward(registry, count)
@@ -100,19 +100,17 @@ class Skinnerbot(Acting[SkinnerbotParameters]):
         received: list[ReinforcerState],
         successes: dict[Predicate, list[LivePredictor]],
         singles: list[Conjunction],
-        larger: list[Conjunction],
         t: int,
     ) -> None:
         for state in received:
             if state.predicate in self.reinforcers:
-                self._rewarded(state, successes.get(state.predicate, []), singles, larger, t)
+                self._rewarded(state, successes.get(state.predicate, []), singles, t)
 
     def _rewarded(
         self,
         state: ReinforcerState,
         successful: list[LivePredictor],
         singles: list[Conjunction],
-        larger: list[Conjunction],
         t: int,
     ) -> None:
         """The reinforcer just arrived: deletion rules 2 and 3, creation, conjunction growth,

@@ -52,38 +52,40 @@ def _at(values: Sequence[int], number: int) -> int:
 def count_satisfied(
     terms: set[Term],
     singles: list[Conjunction],
-    index: Mapping[Term, list[Conjunction]],
-    rests: Mapping[Term, list[bytes]],
+    buckets: Mapping[Term, bytearray],
     term_ids: Mapping[Term, int],
     numbers: Mapping[Conjunction, int],
     counts: array[int],
-) -> tuple[list[Conjunction], bytes]:
+) -> bytes:
     """Count one step at which exactly ``terms`` held, in ``counts`` by number: the null conjunction
-    (number 0), each of ``singles`` (the one-term conjunctions of ``terms``), and each conjunction of
-    ``index[term]``, for each term of ``terms`` in the set's order, all of whose terms held.
+    (number 0), each of ``singles`` (the one-term conjunctions of ``terms``), and each conjunction
+    indexed under a term of ``terms`` (taken in the set's order), all of whose terms held.
 
-    Returns those larger conjunctions, in bucket order, and the numbers of every conjunction counted
-    (null, singles, larger, in that order) as uint32s. ``rests[term]`` holds, in step with
-    ``index[term]``, each conjunction's number and then the numbers in ``term_ids`` of its terms
-    other than ``term`` (uint32s): what the compiled version reads, testing them against a bitset of
-    the terms that held."""
+    Returns the numbers of every conjunction counted (null, singles, larger, in that order) as
+    uint32s. ``buckets[term]`` holds a record of uint32s for each conjunction indexed under ``term``,
+    in the order they were indexed: its number, how many other terms it has, and their numbers in
+    ``term_ids``. One bytearray a bucket, read in place, keeps the compiled count on memory it
+    reads in order."""
     satisfied = array(NUMBER, [0])
     counts[0] += 1
     for single in singles:
         number = numbers[single]
         counts[number] += 1
         satisfied.append(number)
-    larger: list[Conjunction] = []
-    holds = terms.issuperset
+    held = {term_ids[term] for term in terms if term in term_ids}
     for term in terms:
-        bucket = index.get(term)
-        if bucket:
-            larger += filter(holds, bucket)
-    for conjunction in larger:
-        number = numbers[conjunction]
-        counts[number] += 1
-        satisfied.append(number)
-    return larger, satisfied.tobytes()
+        bucket = buckets.get(term)
+        if bucket is None:
+            continue
+        records = array(NUMBER, bytes(bucket))
+        at, end = 0, len(records)
+        while at < end:
+            number, others = records[at], records[at + 1]
+            at += 2 + others
+            if held.issuperset(records[at - others : at]):
+                counts[number] += 1
+                satisfied.append(number)
+    return satisfied.tobytes()
 
 
 def _selected(numbers: Sequence[int], singles: int, excluded: Collection[int], own: bytes | bytearray) -> Iterator[int]:
