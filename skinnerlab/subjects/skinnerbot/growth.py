@@ -47,13 +47,23 @@ def grow(
             singles = [c.terms[0] for c in table if len(c) == 1 and c.terms[0].predicate in chosen]
     else:
         singles = [c.terms[0] for c in held if len(c) == 1]
-    own, max_terms = state.larger, parameters.max_terms
+    own, max_terms, extended = state.larger, parameters.max_terms, state.extended
+    wanted = set(singles)
     for conjunction in held:
         if conjunction is NULL or len(conjunction) >= max_terms:
             continue  # the null conjunction joined with a term is that term, already kept
-        for larger in registry.extensions(conjunction, singles):
+        done = extended.get(conjunction)
+        if done is None:
+            done = extended[conjunction] = set()
+            terms = singles
+        elif wanted <= done:
+            continue  # joined with each of these terms before: the joins are in the table
+        else:
+            terms = [term for term in singles if term not in done]
+        for larger in registry.extensions(conjunction, terms):
             if larger not in own:
                 state.add_larger(registry, larger)
+        done |= wanted
 
 
 def _bars(sums: list[float], size: int, sds: float) -> tuple[float, float]:

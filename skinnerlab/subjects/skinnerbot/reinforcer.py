@@ -51,6 +51,9 @@ class ReinforcerState:
     own: bytearray = field(default_factory=lambda: bytearray(b"\x01"))
     numbers: dict[Conjunction, int] = field(default_factory=dict)  # the registry's, once it counts
     excluded_kept: tuple[int, ...] = ()  # the numbers of its excluded terms' singles (excluded_numbers)
+    #: the terms each conjunction of its table was joined with by growth: those joins are in the
+    #: table for good (a table only grows), so growth need not look them up again
+    extended: dict[Conjunction, set[Term]] = field(default_factory=dict)
     predictors: list[LivePredictor] = field(default_factory=list)
     deleted: dict[Conjunction, int] = field(default_factory=dict)  # conjunction → step its predictor went
     false_alarm_since_reward: bool = False
