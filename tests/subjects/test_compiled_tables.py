@@ -160,10 +160,17 @@ def test_the_table_statistics_are_the_same_bit_for_bit(
     readings = enumerate(zip(_readings(table), flags, strict=True))
     summed = [r for n, ((r, _), flag) in readings if flag and n not in excluded]
     assert sums[2:] == [float(sum(summed)), float(sum(r * r for r in summed))]  # what the arrays say
-    chosen = COMPILED.best(order, rate_bar, reward_bar, numbers, *counts)
-    assert chosen == python["best"](order, rate_bar, reward_bar, numbers, *counts)
-    scores = COMPILED.merits(order, numbers, *counts)
-    assert [x.hex() for x in scores] == [x.hex() for x in python["merits"](order, numbers, *counts)]
+    in_order = array(tables.NUMBER, [numbers[c] for c in order]).tobytes()
+    chosen = COMPILED.best(in_order, rate_bar, reward_bar, *counts)
+    assert chosen == python["best"](in_order, rate_bar, reward_bar, *counts)
+    reaching = [  # what the arrays say: rate (0 if never satisfied) or reward count at its bar
+        numbers[c]
+        for c, (r, n) in zip(order, _readings(table), strict=True)
+        if (r / n if n > 0 else 0.0) >= rate_bar or r >= reward_bar
+    ]
+    assert list(array(tables.NUMBER, chosen)) == reaching
+    scores = COMPILED.merits(in_order, *counts)
+    assert [x.hex() for x in scores] == [x.hex() for x in python["merits"](in_order, *counts)]
     assert scores == [merit(r, n) if r else 0.0 for r, n in _readings(table)]
 
 
@@ -203,10 +210,9 @@ def test_counting_a_reward_and_listing_the_table_are_the_same(
         expected[number] += in_table
         members += [number] * in_table
     assert python == expected
-    kept = [Conjunction((TERMS[n % len(TERMS)],)) if n else NULL for n in range(31)]
-    found = COMPILED.table_members(numbers, singles, tuple(excluded), bytes(own), kept)
-    assert found == tables.PYTHON["table_members"](numbers, singles, tuple(excluded), bytes(own), kept)
-    assert found == [kept[n] for n in members]
+    found = COMPILED.table_numbers(numbers, singles, tuple(excluded), bytes(own))
+    assert found == tables.PYTHON["table_numbers"](numbers, singles, tuple(excluded), bytes(own))
+    assert list(array(tables.NUMBER, found)) == members
 
 
 @needs_compiled
@@ -228,8 +234,9 @@ def test_counts_too_large_for_the_compiled_arithmetic_fall_back_to_python() -> N
     flags = bytes([1, 1])
     assert tables.table_sums(flags, (), *counts) == tables.PYTHON["table_sums"](flags, (), *counts)
     assert tables.table_sums(flags, (), *counts)[2] == 2**40
-    assert tables.merits([c], numbers, *counts) == tables.PYTHON["merits"]([c], numbers, *counts)
-    assert tables.best([c], 0.3, 1.0, numbers, *counts) == [c]
+    one = array(tables.NUMBER, [numbers[c]]).tobytes()
+    assert tables.merits(one, *counts) == tables.PYTHON["merits"](one, *counts)
+    assert tables.best(one, 0.3, 1.0, *counts) == one
     for count in (tables.count_rewarded, tables.PYTHON["count_rewarded"]):
         full = array("q", [2**63 - 1])
         with pytest.raises(OverflowError):
@@ -252,7 +259,11 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
     with pytest.raises(ValueError, match="at most 8"):
         COMPILED.table_sums(b"", tuple(range(9)), counts, counts, counts)
     with pytest.raises(TypeError):
-        COMPILED.best((), 0.0, 0.0, {}, counts, counts, counts)
+        COMPILED.best((), 0.0, 0.0, counts, counts, counts)
+    with pytest.raises(TypeError, match="uint32"):
+        COMPILED.merits(b"abc", counts, counts, counts)
+    with pytest.raises(IndexError):  # a number past the counts' end
+        COMPILED.best(array(tables.NUMBER, [5]).tobytes(), 0.0, 0.0, counts, counts, counts)
     a_bucket = {TERMS[0]: bytearray(array(tables.NUMBER, [0, 1, 0]).tobytes())}
     with pytest.raises(TypeError, match="bytearray"):
         COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [b"abc"]}, {}, {}, counts)

@@ -139,6 +139,31 @@ static int append_number(Numbers *numbers, Py_ssize_t number)
     return 0;
 }
 
+/* The uint32 numbers of `object`, which must be bytes of them: where they are and how many; -1
+   and a TypeError naming `name` if it is not. */
+static int numbers_in(PyObject *object, const char *name, const char **items, Py_ssize_t *size)
+{
+    if (!PyBytes_Check(object) || PyBytes_GET_SIZE(object) % 4 != 0) {
+        PyErr_Format(PyExc_TypeError, "%s must be bytes of uint32 numbers", name);
+        return -1;
+    }
+    *items = PyBytes_AS_STRING(object);
+    *size = PyBytes_GET_SIZE(object) / 4;
+    return 0;
+}
+
+/* The numbers gathered in C, as bytes of uint32s (and the gathering freed): NULL and an error set on failure. */
+static PyObject *numbers_as_bytes(Numbers *numbers)
+{
+    PyObject *bytes = PyBytes_FromStringAndSize((const char *)numbers->items, numbers->size * 4);
+    if (numbers->items != numbers->on_stack) {
+        PyMem_Free(numbers->items);
+    }
+    numbers->items = numbers->on_stack;
+    numbers->size = 0;
+    return bytes;
+}
+
 PyDoc_STRVAR(count_satisfied_doc,
              "count_satisfied(terms, singles, buckets, term_ids, numbers, counts) -> bytes\n\n"
              "Count one step at which exactly the set `terms` held, in the array('q') `counts`: number 0 "
@@ -296,7 +321,7 @@ static PyObject *count_satisfied(PyObject *module, PyObject *const *args, Py_ssi
         count_larger(terms, buckets, held, words, &counts, &satisfied) < 0) {
         goto done;
     }
-    result = PyBytes_FromStringAndSize((const char *)satisfied.items, satisfied.size * 4);
+    result = numbers_as_bytes(&satisfied);
 done:
     if (held != NULL && held != on_stack) {
         PyMem_Free(held);
@@ -366,12 +391,9 @@ typedef struct {
 /* The selection from arguments (satisfied, singles, excluded, own); -1 and an error set on failure. */
 static int selection_of(PyObject *const *args, Selection *selection)
 {
-    if (!PyBytes_Check(args[0]) || PyBytes_GET_SIZE(args[0]) % 4 != 0) {
-        PyErr_SetString(PyExc_TypeError, "satisfied must be bytes of uint32 numbers");
+    if (numbers_in(args[0], "satisfied", &selection->satisfied, &selection->size) < 0) {
         return -1;
     }
-    selection->satisfied = PyBytes_AS_STRING(args[0]);
-    selection->size = PyBytes_GET_SIZE(args[0]) / 4;
     selection->singles = PyLong_AsSsize_t(args[1]);
     if (selection->singles == -1 && PyErr_Occurred()) {
         return -1;
@@ -427,32 +449,33 @@ static PyObject *count_rewarded(PyObject *module, PyObject *const *args, Py_ssiz
     Py_RETURN_NONE;
 }
 
-PyDoc_STRVAR(table_members_doc,
-             "table_members(satisfied, singles, excluded, own, kept) -> list\n\n"
-             "kept[0], then kept[number] for each number of `satisfied` in the table, as count_rewarded "
-             "selects them, in order.");
+PyDoc_STRVAR(table_numbers_doc,
+             "table_numbers(satisfied, singles, excluded, own) -> bytes\n\n"
+             "0 (the null conjunction's number), then each number of `satisfied` in the table, as "
+             "count_rewarded selects them, in order, as uint32s.");
 
-static PyObject *table_members(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+static PyObject *table_numbers(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("table_members", args, nargs, 5, 4, 0, 0) < 0) {
+    if (check_arguments("table_numbers", args, nargs, 4, -1, 0, 0) < 0) {
         return NULL;
     }
     Selection selection;
     if (selection_of(args, &selection) < 0) {
         return NULL;
     }
-    PyObject *kept = args[4], *found = PyList_New(0);
-    for (Py_ssize_t at = 0; at < selection.size && found != NULL; at++) {
-        uint32_t number = 0;
-        if (at > 0 && !selected(&selection, at, &number)) {
-            continue;
-        }
-        if (append_kept(found, kept, number) < 0) {
-            Py_CLEAR(found);
-        }
+    Numbers found = {.items = NULL, .size = 0, .capacity = 256};
+    found.items = found.on_stack;
+    int failed = append_number(&found, 0);
+    for (Py_ssize_t at = 1; at < selection.size && !failed; at++) {
+        uint32_t number;
+        failed = selected(&selection, at, &number) ? append_number(&found, number) : 0;
     }
     PyBuffer_Release(&selection.own);
-    return found;
+    PyObject *result = failed ? NULL : numbers_as_bytes(&found);
+    if (found.items != found.on_stack) {
+        PyMem_Free(found.items);
+    }
+    return result;
 }
 
 PyDoc_STRVAR(flagged_doc,
@@ -465,16 +488,16 @@ static PyObject *flagged(PyObject *module, PyObject *const *args, Py_ssize_t nar
     if (check_arguments("flagged", args, nargs, 3, 2, 0, 0) < 0) {
         return NULL;
     }
-    if (!PyBytes_Check(args[0]) || PyBytes_GET_SIZE(args[0]) % 4 != 0) {
-        PyErr_SetString(PyExc_TypeError, "satisfied must be bytes of uint32 numbers");
+    const char *satisfied;
+    Py_ssize_t size;
+    if (numbers_in(args[0], "satisfied", &satisfied, &size) < 0) {
         return NULL;
     }
     Py_buffer flags;
     if (PyObject_GetBuffer(args[1], &flags, PyBUF_SIMPLE) < 0) {
         return NULL;
     }
-    const char *satisfied = PyBytes_AS_STRING(args[0]), *flag = flags.buf;
-    Py_ssize_t size = PyBytes_GET_SIZE(args[0]) / 4;
+    const char *flag = flags.buf;
     PyObject *kept = args[2], *found = PyList_New(0);
     for (Py_ssize_t at = 0; at < size && found != NULL; at++) {
         uint32_t number;
@@ -607,13 +630,18 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
 }
 
 PyDoc_STRVAR(best_doc,
-             "best(conjunctions, rate_bar, reward_bar, numbers, counts, baseline, rewarded) -> list\n\n"
-             "Those of the list `conjunctions` whose reward rate (0.0 if never satisfied) reaches "
-             "rate_bar or whose reward count reaches reward_bar, in order.");
+             "best(numbers, rate_bar, reward_bar, counts, baseline, rewarded) -> bytes\n\n"
+             "Those of `numbers` (uint32 bytes) whose reward rate (0.0 if never satisfied) reaches "
+             "rate_bar or whose reward count reaches reward_bar, in order, as uint32s.");
 
 static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("best", args, nargs, 7, 0, 3, 4) < 0) {
+    if (check_arguments("best", args, nargs, 6, -1, 0, 0) < 0) {
+        return NULL;
+    }
+    const char *numbers;
+    Py_ssize_t size;
+    if (numbers_in(args[0], "numbers", &numbers, &size) < 0) {
         return NULL;
     }
     double rate_bar = PyFloat_AsDouble(args[1]), reward_bar = PyFloat_AsDouble(args[2]);
@@ -621,50 +649,56 @@ static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
         return NULL;
     }
     Table table;
-    if (table_of(args + 4, &table) < 0) {
+    if (table_of(args + 3, &table) < 0) {
         return NULL;
     }
-    PyObject *conjunctions = args[0], *numbers = args[3];
-    PyObject *found = PyList_New(0);
-    Py_ssize_t size = PyList_GET_SIZE(conjunctions);
-    for (Py_ssize_t i = 0; i < size && found != NULL; i++) {
-        PyObject *c = PyList_GET_ITEM(conjunctions, i);
-        Py_ssize_t number = number_of(numbers, c);
+    Numbers found = {.items = NULL, .size = 0, .capacity = 256};
+    found.items = found.on_stack;
+    int failed = 0;
+    for (Py_ssize_t i = 0; i < size && !failed; i++) {
+        uint32_t number = word_at(numbers + 4 * i);
         int64_t r, n;
-        if (number < 0 || reading(&table, number, 1, &r, &n) < 0) {
-            Py_CLEAR(found);
+        if (reading(&table, number, 1, &r, &n) < 0) {
+            failed = 1;
             break;
         }
         double rate = n > 0 ? (double)r / (double)n : 0.0;
-        if ((rate >= rate_bar || (double)r >= reward_bar) && PyList_Append(found, c) < 0) {
-            Py_CLEAR(found);
+        if (rate >= rate_bar || (double)r >= reward_bar) {
+            failed = append_number(&found, number) < 0;
         }
     }
     release(&table);
-    return found;
+    PyObject *result = failed ? NULL : numbers_as_bytes(&found);
+    if (found.items != found.on_stack) {
+        PyMem_Free(found.items);
+    }
+    return result;
 }
 
 PyDoc_STRVAR(merits_doc,
-             "merits(conjunctions, numbers, counts, baseline, rewarded) -> list\n\n"
-             "The merit M(r, n) = r/n * max(0.2, 1 - 1.175/n) of each of the list `conjunctions`, "
+             "merits(numbers, counts, baseline, rewarded) -> list\n\n"
+             "The merit M(r, n) = r/n * max(0.2, 1 - 1.175/n) at each of `numbers` (uint32 bytes), "
              "0.0 for one never rewarded (merit.merit, Figure 2).");
 
 static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
-    if (check_arguments("merits", args, nargs, 5, 0, 1, 2) < 0) {
+    if (check_arguments("merits", args, nargs, 4, -1, 0, 0) < 0) {
+        return NULL;
+    }
+    const char *numbers;
+    Py_ssize_t size;
+    if (numbers_in(args[0], "numbers", &numbers, &size) < 0) {
         return NULL;
     }
     Table table;
-    if (table_of(args + 2, &table) < 0) {
+    if (table_of(args + 1, &table) < 0) {
         return NULL;
     }
-    PyObject *conjunctions = args[0], *numbers = args[1];
-    Py_ssize_t size = PyList_GET_SIZE(conjunctions);
     PyObject *scores = PyList_New(size);
     for (Py_ssize_t i = 0; i < size && scores != NULL; i++) {
         int64_t r, n;
-        Py_ssize_t number = number_of(numbers, PyList_GET_ITEM(conjunctions, i));
-        if (number < 0 || reading(&table, number, 0, &r, &n) < 0 || (r != 0 && reading(&table, number, 1, &r, &n) < 0)) {
+        uint32_t number = word_at(numbers + 4 * i);
+        if (reading(&table, number, 0, &r, &n) < 0 || (r != 0 && reading(&table, number, 1, &r, &n) < 0)) {
             Py_CLEAR(scores);
             break;
         }
@@ -687,7 +721,7 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
 static PyMethodDef methods[] = {
     {"count_satisfied", (PyCFunction)(void (*)(void))count_satisfied, METH_FASTCALL, count_satisfied_doc},
     {"count_rewarded", (PyCFunction)(void (*)(void))count_rewarded, METH_FASTCALL, count_rewarded_doc},
-    {"table_members", (PyCFunction)(void (*)(void))table_members, METH_FASTCALL, table_members_doc},
+    {"table_numbers", (PyCFunction)(void (*)(void))table_numbers, METH_FASTCALL, table_numbers_doc},
     {"flagged", (PyCFunction)(void (*)(void))flagged, METH_FASTCALL, flagged_doc},
     {"table_sums", (PyCFunction)(void (*)(void))table_sums, METH_FASTCALL, table_sums_doc},
     {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},

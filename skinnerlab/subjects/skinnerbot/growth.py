@@ -10,23 +10,23 @@ creation does (``grow_on``).
 
 from __future__ import annotations
 
-from skinnerlab.language.conjunction import Conjunction
+from array import array
+
 from skinnerlab.parameters import SkinnerbotParameters
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
-from skinnerlab.subjects.skinnerbot.tables import best, table_sums
+from skinnerlab.subjects.skinnerbot.tables import NUMBER, best, table_sums
 
 __all__ = ["grow"]
 
 
-def grow(
-    state: ReinforcerState, table: list[Conjunction], registry: ConjunctionRegistry, parameters: SkinnerbotParameters
-) -> None:
+def grow(state: ReinforcerState, table: bytes, registry: ConjunctionRegistry, parameters: SkinnerbotParameters) -> None:
     """Add to ``state``'s table the joins of its best conjunctions with its best terms; ``table``
-    is the satisfied conjunctions of its table."""
+    is the numbers of the satisfied conjunctions of its table (uint32s, the null conjunction's
+    first, then the one-term ones)."""
     # the counts, by conjunction number (tables.py)
     counts = (registry.counts, state.baseline_counts, state.reward_counts)
-    numbers, excluded = registry.numbers, state.excluded_numbers(registry)
+    kept, excluded = registry.kept, state.excluded_numbers(registry)
     singles_size = registry.single_count() - len(excluded)
     # The population statistics of rates and reward counts: over the single terms alone (the
     # best predicates) and over the whole table (the best conjunctions), each summed in the order
@@ -36,15 +36,17 @@ def grow(
     whole = [a + b for a, b in zip(sums, larger_sums, strict=True)]
     size = singles_size + 1 + len(state.larger)
     rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
-    held = best(table, rate_bar, reward_bar, numbers, *counts)
+    held = [kept[number] for number in array(NUMBER, best(table, rate_bar, reward_bar, *counts))]
     if parameters.best_pools in ("separate", "predicates") and singles_size:
         single_rate_bar, single_reward_bar = _bars(sums, singles_size, parameters.best_sd)
-        one_term = [c for c in table if len(c) == 1]
-        singles = [c.terms[0] for c in best(one_term, single_rate_bar, single_reward_bar, numbers, *counts)]
+        one_term = _one_term(table, registry.one_term)
+        found = best(one_term, single_rate_bar, single_reward_bar, *counts)
+        singles = [kept[number].terms[0] for number in array(NUMBER, found)]
         if parameters.best_pools == "predicates":
             # a best predicate joins with every temporal term of it that held (PRESS(x) and PRESS(x):past)
             chosen = {term.predicate for term in singles}
-            singles = [c.terms[0] for c in table if len(c) == 1 and c.terms[0].predicate in chosen]
+            terms = [kept[number].terms[0] for number in array(NUMBER, one_term)]
+            singles = [term for term in terms if term.predicate in chosen]
     else:
         singles = [c.terms[0] for c in held if len(c) == 1]
     own, max_terms, extended = state.larger, parameters.max_terms, state.extended
@@ -64,6 +66,16 @@ def grow(
             if larger not in own:
                 state.add_larger(registry, larger)
         done |= wanted
+
+
+def _one_term(table: bytes, one_term: bytearray) -> bytes:
+    """The numbers of the one-term conjunctions of a table's numbers: those after the null
+    conjunction's, up to the first larger one."""
+    numbers = array(NUMBER, table)
+    end = 1
+    while end < len(numbers) and one_term[numbers[end]]:
+        end += 1
+    return numbers[1:end].tobytes()
 
 
 def _bars(sums: list[float], size: int, sds: float) -> tuple[float, float]:

@@ -18,7 +18,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import Term
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry, Counts, reach
 from skinnerlab.subjects.skinnerbot.merit import merit
-from skinnerlab.subjects.skinnerbot.tables import COUNT, count_rewarded, table_members
+from skinnerlab.subjects.skinnerbot.tables import COUNT, count_rewarded, table_numbers
 
 if TYPE_CHECKING:
     # A live predictor points back at its reinforcer (predictor.py imports this module at run
@@ -51,6 +51,7 @@ class ReinforcerState:
     own: bytearray = field(default_factory=lambda: bytearray(b"\x01"))
     numbers: dict[Conjunction, int] = field(default_factory=dict)  # the registry's, once it counts
     excluded_kept: tuple[int, ...] = ()  # the numbers of its excluded terms' singles (excluded_numbers)
+    excluded_looked_up: int = -1  # how many singles the registry kept when they were last looked up
     #: the terms each conjunction of its table was joined with by growth: those joins are in the
     #: table for good (a table only grows), so growth need not look them up again
     extended: dict[Conjunction, set[Term]] = field(default_factory=dict)
@@ -97,10 +98,11 @@ class ReinforcerState:
             return not (conjunction.term_set & self.excluded)
         return conjunction in self.larger
 
-    def in_table(self, registry: ConjunctionRegistry, singles: int) -> list[Conjunction]:
-        """The conjunctions of this reinforcer's table satisfied at the registry's last count (of
-        which ``singles`` were one-term ones), in order, after the null conjunction."""
-        return table_members(registry.satisfied, singles, self.excluded_numbers(registry), self.own, registry.kept)
+    def in_table(self, registry: ConjunctionRegistry, singles: int) -> bytes:
+        """The numbers of the conjunctions of this reinforcer's table satisfied at the registry's
+        last count (of which ``singles`` were one-term ones), in order, after the null
+        conjunction's (uint32s: the registry keeps each conjunction at its number)."""
+        return table_numbers(registry.satisfied, singles, self.excluded_numbers(registry), self.own)
 
     def add_larger(self, registry: ConjunctionRegistry, conjunction: Conjunction) -> bool:
         """Start counting a larger conjunction for this reinforcer, from zero (docs/model.md R7)."""
@@ -124,9 +126,11 @@ class ReinforcerState:
 
     def excluded_numbers(self, registry: ConjunctionRegistry) -> tuple[int, ...]:
         """The numbers of the one-term conjunctions of its excluded terms, those kept so far
-        (looked up until all are kept: a number never changes)."""
+        (looked up again only while some are not kept and the registry has kept more singles
+        since: a number never changes, and a CAN goal's own terms may never be kept)."""
         found = self.excluded_kept
-        if len(found) < len(self.excluded):
+        if len(found) < len(self.excluded) and registry.single_count() != self.excluded_looked_up:
+            self.excluded_looked_up = registry.single_count()
             singles = registry.single_of
             found = self.excluded_kept = tuple(
                 registry.numbers[c] for c in map(singles, self.excluded) if c is not None

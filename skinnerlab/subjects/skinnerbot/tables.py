@@ -34,7 +34,7 @@ __all__ = [
     "count_satisfied",
     "flagged",
     "merits",
-    "table_members",
+    "table_numbers",
     "table_sums",
 ]
 
@@ -113,14 +113,12 @@ def count_rewarded(
         rewarded[number] += 1
 
 
-def table_members(
-    satisfied: bytes, singles: int, excluded: Collection[int], own: bytes | bytearray, kept: list[Conjunction]
-) -> list[Conjunction]:
-    """``kept[0]`` (the null conjunction), then ``kept[number]`` for each of ``satisfied`` in the
-    table, as :func:`count_rewarded` selects them, in order."""
+def table_numbers(satisfied: bytes, singles: int, excluded: Collection[int], own: bytes | bytearray) -> bytes:
+    """0 (the null conjunction's number), then each of ``satisfied`` in the table, as
+    :func:`count_rewarded` selects them, in order (uint32s)."""
     numbers = array(NUMBER)
     numbers.frombytes(satisfied)
-    return [kept[0], *(kept[number] for number in _selected(numbers, singles, excluded, own))]
+    return array(NUMBER, [0, *_selected(numbers, singles, excluded, own)]).tobytes()
 
 
 def flagged(satisfied: bytes, flags: bytes | bytearray, kept: list[Conjunction]) -> list[Conjunction]:
@@ -157,37 +155,29 @@ def table_sums(
 
 
 def best(
-    conjunctions: list[Conjunction],
+    numbers: bytes,
     rate_bar: float,
     reward_bar: float,
-    numbers: Mapping[Conjunction, int],
     counts: Sequence[int],
     baseline: Sequence[int],
     rewarded: Sequence[int],
-) -> list[Conjunction]:
-    """Those of ``conjunctions`` whose reward rate (0 if never satisfied) reaches ``rate_bar`` or
-    whose reward count reaches ``reward_bar``, in order."""
-    found = []
-    for c in conjunctions:
-        number = numbers[c]
+) -> bytes:
+    """Those of ``numbers`` (uint32s) whose reward rate (0 if never satisfied) reaches ``rate_bar``
+    or whose reward count reaches ``reward_bar``, in order (uint32s)."""
+    found = array(NUMBER)
+    for number in array(NUMBER, numbers):
         n = counts[number] - _at(baseline, number)
         r = _at(rewarded, number)
         if (r / n if n > 0 else 0.0) >= rate_bar or r >= reward_bar:
-            found.append(c)
-    return found
+            found.append(number)
+    return found.tobytes()
 
 
-def merits(
-    conjunctions: list[Conjunction],
-    numbers: Mapping[Conjunction, int],
-    counts: Sequence[int],
-    baseline: Sequence[int],
-    rewarded: Sequence[int],
-) -> list[float]:
-    """Each conjunction's merit as a predictor of the table's reinforcer (0.0 if never rewarded)."""
+def merits(numbers: bytes, counts: Sequence[int], baseline: Sequence[int], rewarded: Sequence[int]) -> list[float]:
+    """The merit as a predictor of the table's reinforcer at each of ``numbers`` (uint32s; 0.0 if
+    never rewarded)."""
     scores = []
-    for c in conjunctions:
-        number = numbers[c]
+    for number in array(NUMBER, numbers):
         r = _at(rewarded, number)
         scores.append(merit(r, counts[number] - _at(baseline, number)) if r else 0.0)
     return scores
@@ -225,7 +215,7 @@ PYTHON: dict[str, Callable[..., Any]] = {
     "count_satisfied": count_satisfied,
     "count_rewarded": count_rewarded,
     "flagged": flagged,
-    "table_members": table_members,
+    "table_numbers": table_numbers,
     "table_sums": table_sums,
     "best": best,
     "merits": merits,
@@ -240,7 +230,7 @@ if _module is not None:
     count_satisfied = _module.count_satisfied
     count_rewarded = _module.count_rewarded
     flagged = _module.flagged
-    table_members = _module.table_members
+    table_numbers = _module.table_numbers
     table_sums = _exact(_module.table_sums, table_sums)
     best = _exact(_module.best, best)
     merits = _exact(_module.merits, merits)
