@@ -593,8 +593,12 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
     const char *flag = flags.buf;
     double rates = 0.0, squares = 0.0;
     int64_t total = 0, total_squares = 0;
-    for (Py_ssize_t number = 0; number < flags.len; number++) {
-        if (!flag[number] || is_one_of(number, left_out, excluded_size)) {
+    /* Only a rewarded number adds anything, and none past the reward counts' end is: the scan
+       reads the reward counts first, the flags and exclusions only where one is non-zero. */
+    const int64_t *rewards = table.rewarded.buf;
+    Py_ssize_t end = flags.len < table.rewarded.len / 8 ? flags.len : table.rewarded.len / 8;
+    for (Py_ssize_t number = 0; number < end; number++) {
+        if (rewards[number] == 0 || !flag[number] || is_one_of(number, left_out, excluded_size)) {
             continue;
         }
         int64_t r, n;

@@ -50,9 +50,29 @@ P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePredictor | None]
 
 
-def _rank(candidate: _Candidate) -> tuple[float, int, int, float, int]:
-    """What ranks a candidate of selection, best first."""
-    return candidate[:5]
+def _best_ranked(candidates: list[_Candidate]) -> list[_Candidate]:
+    """The candidates of the best rank (the first four fields, compared in turn as tuples are),
+    by id: as a stable sort of them all by their five ranks would list them first."""
+    tied = [candidates[0]]
+    best = candidates[0]
+    for candidate in candidates[1:]:
+        # (-merit, requested?, look-ahead, -helper merit) against the best so far
+        if candidate[0] != best[0]:
+            better = candidate[0] < best[0]
+        elif candidate[1] != best[1]:
+            better = candidate[1] < best[1]
+        elif candidate[2] != best[2]:
+            better = candidate[2] < best[2]
+        elif candidate[3] != best[3]:
+            better = candidate[3] < best[3]
+        else:
+            tied.append(candidate)
+            continue
+        if better:
+            tied, best = [candidate], candidate
+    if len(tied) > 1:
+        tied.sort(key=_identifier)
+    return tied
 
 
 def _identifier(candidate: _Candidate) -> int:
@@ -306,11 +326,7 @@ class Acting(Subject, Generic[P]):
                     elif block is not None:
                         candidates.extend(self._requests(predictor, block, level, moment))
             if candidates:
-                # the best rank, and those tied with it by id (as a stable sort of them all would list them)
-                first = min(candidates, key=_rank)[:4]
-                tied = [c for c in candidates if c[:4] == first]
-                if len(tied) > 1:
-                    tied.sort(key=_identifier)
+                tied = _best_ranked(candidates)
                 chosen = tied[0] if len(tied) == 1 else tied[self.rng.randrange(len(tied))]
                 return chosen[5], chosen[6], chosen[7]
         return None

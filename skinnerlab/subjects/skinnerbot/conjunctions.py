@@ -101,7 +101,7 @@ class ConjunctionRegistry:
         self._buckets: dict[Term, bytearray] = {}
         self._term_ids: dict[Term, int] = {}
         self._size: dict[Term, int] = {}  # how many conjunctions each bucket holds
-        self._by_terms: dict[frozenset[Term], Conjunction] = {}
+        self._by_terms: dict[frozenset[Term], Conjunction] = {}  # by its set of terms
         self._joined: dict[Conjunction, dict[Term, Conjunction]] = {}  # conjunction → term → joined
 
     @property
@@ -160,7 +160,12 @@ class ConjunctionRegistry:
         key = frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            found = self._by_terms[key] = Conjunction.of_distinct(tuple(sorted(key, key=term_order)))
+            order = _ORDER
+            for each in key:  # each term's place, worked out once, then read at C speed by sorted
+                if each not in order:
+                    term_order(each)
+            found = Conjunction.of_distinct(tuple(sorted(key, key=order.__getitem__)))
+            self._by_terms[found] = found  # a conjunction is its set of terms: it is its own key
         return found
 
     def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:
