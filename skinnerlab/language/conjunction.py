@@ -26,7 +26,7 @@ class Conjunction(frozenset[Term]):
     __slots__ = ("_text", "terms")
 
     terms: tuple[Term, ...]
-    _text: str | None
+    _text: str  # unset until first printed: the learner makes thousands and prints few
 
     def __new__(cls, terms: Iterable[Term] = ()) -> Conjunction:
         ordered = tuple(terms)
@@ -41,7 +41,6 @@ class Conjunction(frozenset[Term]):
                     raise ValueError(f"term '{twice}' appears twice in the conjunction")
                 seen.add(twice)
         object.__setattr__(self, "terms", ordered)
-        object.__setattr__(self, "_text", None)  # written when first printed: the learner makes thousands
         return self
 
     def __init__(self, terms: Iterable[Term] = ()) -> None:  # the work is done in __new__
@@ -53,7 +52,6 @@ class Conjunction(frozenset[Term]):
         checking them (the learner's joins of §2.3 make thousands)."""
         self = frozenset.__new__(cls, terms)
         object.__setattr__(self, "terms", terms)
-        object.__setattr__(self, "_text", None)
         return self
 
     def __setattr__(self, key: str, value: object) -> None:
@@ -79,7 +77,7 @@ class Conjunction(frozenset[Term]):
         return self
 
     def __str__(self) -> str:
-        text = self._text
+        text: str | None = getattr(self, "_text", None)
         if text is None:
             text = " & ".join(map(str, self.terms)) if self.terms else "(null conjunction)"
             object.__setattr__(self, "_text", text)

@@ -40,7 +40,9 @@ def term_order(term: Term) -> tuple[int, str]:
 def reach(values: array[int] | bytearray, size: int) -> None:
     """Extend ``values`` with zeros to at least ``size`` items (a number past the end reads 0)."""
     missing = size - len(values)
-    if missing > 0:
+    if missing == 1:  # the common case: one conjunction kept since
+        values.append(0)
+    elif missing > 0:
         if isinstance(values, bytearray):
             values.extend(bytes(missing))
         else:
