@@ -60,7 +60,7 @@ class Moment:
     def __init__(
         self,
         now: frozenset[Predicate],
-        ages: dict[Predicate, tuple[int, ...]],
+        ages: dict[Predicate, list[int]],
         remembered: frozenset[Predicate],
         here: str,
         available: frozenset[Predicate],
@@ -182,7 +182,7 @@ class Planner:
         self,
         terms: tuple[tuple[Predicate, int | None, int], ...],
         d: int,
-        index: dict[Predicate, tuple[int, ...]],
+        index: dict[Predicate, list[int]],
         now: frozenset[Predicate],
         here: str,
     ) -> Predicate | None:

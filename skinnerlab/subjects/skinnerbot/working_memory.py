@@ -54,7 +54,7 @@ class WorkingMemory:
         self._steps: deque[tuple[_Fact, ...]] = deque(maxlen=self.depth)
         self._facts: dict[Predicate, _Fact] = {}
         self._terms_named: dict[str, set[Term]] = {}  # the terms of every fact made, by predicate name
-        self._ages: dict[Predicate, tuple[int, ...]] | None = None  # rebuilt once per step
+        self._ages: dict[Predicate, list[int]] | None = None  # rebuilt once per step
         self._remembered: frozenset[Predicate] | None = None  # its keys, for subset tests
 
     def _fact(self, predicate: Predicate) -> _Fact:
@@ -106,7 +106,7 @@ class WorkingMemory:
         self._set_present(present | {predicate})
         ages = self._ages
         if ages is not None:  # age 0 is within every persistence: extend the index, do not rebuild it
-            ages[predicate] = (0, *ages.get(predicate, ()))
+            ages[predicate] = [0, *ages.get(predicate, ())]
             self._remembered = None
 
     def _set_present(self, present: frozenset[Predicate]) -> None:
@@ -119,22 +119,25 @@ class WorkingMemory:
         """What was true ``age`` steps ago (empty beyond memory)."""
         return self.history[age] if age < len(self.history) else frozenset()
 
-    def index(self) -> dict[Predicate, tuple[int, ...]]:
-        """Each remembered predicate's ages, youngest first (read-only): built once per step, the
-        lookup table of action selection's per-predictor loop."""
+    def index(self) -> dict[Predicate, list[int]]:
+        """Each remembered predicate's ages, youngest first (read-only, lists and all): built once
+        per step, the lookup table of action selection's per-predictor loop."""
         ages = self._ages
         if ages is None:
-            found: dict[Predicate, list[int]] = {}
+            ages = self._ages = {}
             for age, facts in enumerate(self._steps):
                 for fact in facts:
                     if age <= fact.keep:
-                        found.setdefault(fact.predicate, []).append(age)
-            ages = self._ages = {item: tuple(values) for item, values in found.items()}
+                        found = ages.get(fact.predicate)
+                        if found is None:
+                            ages[fact.predicate] = [age]
+                        else:
+                            found.append(age)
         return ages
 
     def ages(self, predicate: Predicate) -> tuple[int, ...]:
         """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
-        return self.index().get(predicate, ())
+        return tuple(self.index().get(predicate, ()))
 
     def remembered_now(self) -> frozenset[Predicate]:
         """Every predicate with a retrievable age."""
