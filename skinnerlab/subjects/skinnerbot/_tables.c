@@ -54,7 +54,7 @@ static int exact(int64_t value)
 }
 
 /* counts[number] += 1; -1 and an error if the number is past the end or the count would overflow. */
-static int increment(Py_buffer *counts, Py_ssize_t number)
+static inline int increment(Py_buffer *counts, Py_ssize_t number)
 {
     if (number < 0 || number >= counts->len / 8) {
         PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of its counts");
@@ -115,25 +115,32 @@ typedef struct {
     uint32_t on_stack[256];
 } Numbers;
 
-static int append_number(Numbers *numbers, Py_ssize_t number)
+/* Doubles the room of `numbers` (the slow path of append_number); -1 and MemoryError on failure. */
+static int widen(Numbers *numbers)
+{
+    Py_ssize_t capacity = numbers->capacity * 2;
+    uint32_t *grown = numbers->items == numbers->on_stack ? PyMem_Malloc(capacity * sizeof(uint32_t))
+                                                          : PyMem_Realloc(numbers->items, capacity * sizeof(uint32_t));
+    if (grown == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    if (numbers->items == numbers->on_stack) {
+        memcpy(grown, numbers->on_stack, numbers->size * sizeof(uint32_t));
+    }
+    numbers->items = grown;
+    numbers->capacity = capacity;
+    return 0;
+}
+
+static inline int append_number(Numbers *numbers, Py_ssize_t number)
 {
     if (number > UINT32_MAX) {
         PyErr_SetString(PyExc_OverflowError, "a conjunction's number past 2**32 - 1");
         return -1;
     }
-    if (numbers->size == numbers->capacity) {
-        Py_ssize_t capacity = numbers->capacity * 2;
-        uint32_t *grown = numbers->items == numbers->on_stack ? PyMem_Malloc(capacity * sizeof(uint32_t))
-                                                              : PyMem_Realloc(numbers->items, capacity * sizeof(uint32_t));
-        if (grown == NULL) {
-            PyErr_NoMemory();
-            return -1;
-        }
-        if (numbers->items == numbers->on_stack) {
-            memcpy(grown, numbers->on_stack, numbers->size * sizeof(uint32_t));
-        }
-        numbers->items = grown;
-        numbers->capacity = capacity;
+    if (numbers->size == numbers->capacity && widen(numbers) < 0) {
+        return -1;
     }
     numbers->items[numbers->size++] = (uint32_t)number;
     return 0;
@@ -181,12 +188,12 @@ static inline uint32_t word_at(const char *bytes)
     return word;
 }
 
-/* Whether every term numbered in `ids` (`size` uint32s) is marked in `held` (words of bits). */
-static int all_held(const char *ids, uint32_t size, const uint64_t *held, size_t words)
+/* Whether every term numbered in `ids` (`size` uint32s) is marked in `held`, bits by number up to `limit`. */
+static inline int all_held(const char *ids, uint32_t size, const uint64_t *held, uint64_t limit)
 {
     for (uint32_t at = 0; at < size; at++) {
         uint32_t id = word_at(ids + 4 * (size_t)at);
-        if ((size_t)(id >> 6) >= words || !((held[id >> 6] >> (id & 63)) & 1)) {
+        if (id >= limit || !((held[id >> 6] >> (id & 63)) & 1)) {
             return 0;
         }
     }
@@ -232,20 +239,22 @@ static int count_bucket(const char *records, Py_ssize_t size, const uint64_t *he
         PyErr_SetString(PyExc_ValueError, "a bucket must be whole uint32 records");
         return -1;
     }
-    Py_ssize_t words_left = size / 4;
-    while (words_left > 0) {
-        uint32_t others = words_left < 2 ? 0 : word_at(records + 4);
-        if (words_left < 2 || (Py_ssize_t)others > words_left - 2) {
+    const uint64_t limit = (uint64_t)words * 64;
+    const char *end = records + size;
+    while (records < end) {
+        Py_ssize_t left = (end - records) / 4; /* uint32s left, this record's included */
+        uint32_t others = left < 2 ? 0 : word_at(records + 4);
+        if (left < 2 || (Py_ssize_t)others > left - 2) {
             PyErr_SetString(PyExc_ValueError, "a bucket's record runs past its end");
             return -1;
         }
-        uint32_t number = word_at(records);
-        if (all_held(records + 8, others, held, words) &&
-            (increment(counts, number) < 0 || append_number(satisfied, number) < 0)) {
-            return -1;
+        if (all_held(records + 8, others, held, limit)) {
+            uint32_t number = word_at(records);
+            if (increment(counts, number) < 0 || append_number(satisfied, number) < 0) {
+                return -1;
+            }
         }
         records += 4 * (2 + (size_t)others);
-        words_left -= 2 + (Py_ssize_t)others;
     }
     return 0;
 }
