@@ -50,6 +50,14 @@ P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePredictor | None]
 
 
+def _all_in(items: tuple[Predicate, ...], within: frozenset[Predicate]) -> bool:
+    """Whether each of ``items`` (a predictor's prerequisites, one or two) is in ``within``."""
+    for item in items:
+        if item not in within:
+            return False
+    return True
+
+
 def _best_ranked(candidates: list[_Candidate]) -> list[_Candidate]:
     """The candidates of the best rank (the first four fields, compared in turn as tuples are),
     by id: as a stable sort of them all by their five ranks would list them first."""
@@ -145,7 +153,8 @@ class Acting(Subject, Generic[P]):
         ident = identifier if identifier is not None else self.next_id
         self.next_id = max(self.next_id, ident) + 1
         predictor = LivePredictor(ident, reinforcer, conjunction, t, self._window)
-        predictor.prerequisites = self.planner.prerequisites(conjunction)
+        needed, recalled = self.planner.prerequisites(conjunction)
+        predictor.prerequisites = tuple(needed), tuple(recalled)  # tested item by item each step (_best)
         reinforcer.predictors.append(predictor)
         self.by_conjunction.setdefault(conjunction, []).append(predictor)
         self.registry.watch(conjunction)
@@ -317,7 +326,7 @@ class Acting(Subject, Generic[P]):
             for state in goals[level]:
                 for predictor in state.predictors:
                     needed, recalled = predictor.prerequisites
-                    if (needed and not needed <= now) or (recalled and not recalled <= remembered):
+                    if not (_all_in(needed, now) and _all_in(recalled, remembered)):
                         continue  # a stimulus it needs is absent: no plan can satisfy it
                     action, block, ahead = planner.plan_checked(predictor.conjunction, moment)
                     if action is not None:

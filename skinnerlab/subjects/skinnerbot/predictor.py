@@ -31,7 +31,7 @@ class LivePredictor:
     recent: deque[bool] = field(init=False)
     alive: bool = True
     # the stimuli it needs true now and remembered, whatever the plan (selection's quick test)
-    prerequisites: tuple[frozenset[Predicate], frozenset[Predicate]] = (frozenset(), frozenset())
+    prerequisites: tuple[tuple[Predicate, ...], tuple[Predicate, ...]] = ((), ())
     _text: str = field(default="", init=False, repr=False)  # the rule as printed, made at its first record
 
     def __post_init__(self) -> None:
