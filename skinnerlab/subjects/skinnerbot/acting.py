@@ -51,8 +51,9 @@ _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePr
 
 
 def _all_in(items: tuple[Predicate, ...], within: frozenset[Predicate]) -> bool:
-    """Whether each of ``items`` (a predictor's prerequisites, one or two) is in ``within``."""
-    for item in items:
+    """Whether each of ``items`` (a predictor's prerequisites, one or two) is in ``within``
+    (a plain loop: compiled, all() over a generator would make a generator object each call)."""
+    for item in items:  # noqa: SIM110
         if item not in within:
             return False
     return True

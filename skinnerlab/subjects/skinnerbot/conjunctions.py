@@ -159,7 +159,8 @@ class ConjunctionRegistry:
 
     def joined(self, conjunction: Conjunction, term: Term) -> Conjunction:
         """``conjunction & term``, the same object each time (terms in the paper's order)."""
-        key = frozenset.union(conjunction, (term,))
+        single = self._single.get(term)  # a one-term conjunction is a set: the union runs at C speed
+        key = conjunction | single if single is not None else frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
             order = _ORDER
