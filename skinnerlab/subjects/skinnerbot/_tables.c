@@ -159,16 +159,39 @@ static int numbers_in(PyObject *object, const char *name, const char **items, Py
     return 0;
 }
 
+/* An empty list of numbers, the first 256 of them on the stack. */
+static inline void numbers_init(Numbers *numbers)
+{
+    numbers->items = numbers->on_stack;
+    numbers->size = 0;
+    numbers->capacity = 256;
+}
+
+/* Frees what a list of numbers took beyond the stack, and empties it. */
+static inline void numbers_release(Numbers *numbers)
+{
+    if (numbers->items != numbers->on_stack) {
+        PyMem_Free(numbers->items);
+    }
+    numbers_init(numbers);
+}
+
 /* The numbers gathered in C, as bytes of uint32s (and the gathering freed): NULL and an error set on failure. */
 static PyObject *numbers_as_bytes(Numbers *numbers)
 {
     PyObject *bytes = PyBytes_FromStringAndSize((const char *)numbers->items, numbers->size * 4);
-    if (numbers->items != numbers->on_stack) {
-        PyMem_Free(numbers->items);
-    }
-    numbers->items = numbers->on_stack;
-    numbers->size = 0;
+    numbers_release(numbers);
     return bytes;
+}
+
+/* The numbers as bytes, or NULL (an error set) if the gathering `failed`; freed either way. */
+static PyObject *numbers_result(Numbers *numbers, int failed)
+{
+    if (failed) {
+        numbers_release(numbers);
+        return NULL;
+    }
+    return numbers_as_bytes(numbers);
 }
 
 PyDoc_STRVAR(count_satisfied_doc,
@@ -304,8 +327,8 @@ static PyObject *count_satisfied(PyObject *module, PyObject *const *args, Py_ssi
     if (counts_of(args[5], &counts, 1, "counts") < 0) {
         return NULL;
     }
-    Numbers satisfied = {.items = NULL, .size = 0, .capacity = 256};
-    satisfied.items = satisfied.on_stack;
+    Numbers satisfied;
+    numbers_init(&satisfied);
     PyObject *result = NULL;
     /* the terms that held, as bits by their numbers */
     size_t words = (size_t)PyDict_GET_SIZE(term_ids) / 64 + 1;
@@ -335,9 +358,7 @@ done:
     if (held != NULL && held != on_stack) {
         PyMem_Free(held);
     }
-    if (satisfied.items != satisfied.on_stack) {
-        PyMem_Free(satisfied.items);
-    }
+    numbers_release(&satisfied);
     PyBuffer_Release(&counts);
     return result;
 }
@@ -472,19 +493,15 @@ static PyObject *table_numbers(PyObject *module, PyObject *const *args, Py_ssize
     if (selection_of(args, &selection) < 0) {
         return NULL;
     }
-    Numbers found = {.items = NULL, .size = 0, .capacity = 256};
-    found.items = found.on_stack;
+    Numbers found;
+    numbers_init(&found);
     int failed = append_number(&found, 0);
     for (Py_ssize_t at = 1; at < selection.size && !failed; at++) {
         uint32_t number;
         failed = selected(&selection, at, &number) ? append_number(&found, number) : 0;
     }
     PyBuffer_Release(&selection.own);
-    PyObject *result = failed ? NULL : numbers_as_bytes(&found);
-    if (found.items != found.on_stack) {
-        PyMem_Free(found.items);
-    }
-    return result;
+    return numbers_result(&found, failed);
 }
 
 PyDoc_STRVAR(flagged_doc,
@@ -665,8 +682,8 @@ static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
     if (table_of(args + 3, &table) < 0) {
         return NULL;
     }
-    Numbers found = {.items = NULL, .size = 0, .capacity = 256};
-    found.items = found.on_stack;
+    Numbers found;
+    numbers_init(&found);
     int failed = 0;
     for (Py_ssize_t i = 0; i < size && !failed; i++) {
         uint32_t number = word_at(numbers + 4 * i);
@@ -681,11 +698,7 @@ static PyObject *best(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
         }
     }
     release(&table);
-    PyObject *result = failed ? NULL : numbers_as_bytes(&found);
-    if (found.items != found.on_stack) {
-        PyMem_Free(found.items);
-    }
-    return result;
+    return numbers_result(&found, failed);
 }
 
 PyDoc_STRVAR(merits_doc,
