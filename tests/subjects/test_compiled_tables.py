@@ -9,6 +9,7 @@ a fresh process with the Python tables, and with no compiled module at all.
 
 from __future__ import annotations
 
+import gc
 import os
 import shutil
 import subprocess
@@ -160,6 +161,11 @@ def test_the_table_statistics_are_the_same_bit_for_bit(
     readings = enumerate(zip(_readings(table), flags, strict=True))
     summed = [r for n, ((r, _), flag) in readings if flag and n not in excluded]
     assert sums[2:] == [float(sum(summed)), float(sum(r * r for r in summed))]  # what the arrays say
+    # growth's two pools in one scan: the same as the two scans, bit for bit, even where flags overlap
+    own = bytes(data.draw(st.lists(st.integers(0, 1), max_size=len(order) + 2)))
+    pools = COMPILED.sums_by_pool(flags, excluded, own, *counts)
+    assert [x.hex() for x in pools] == [x.hex() for x in python["sums_by_pool"](flags, excluded, own, *counts)]
+    assert [x.hex() for x in pools] == [x.hex() for x in [*sums, *python["table_sums"](own, (), *counts)]]
     in_order = array(tables.NUMBER, [numbers[c] for c in order]).tobytes()
     chosen = COMPILED.best(in_order, rate_bar, reward_bar, *counts)
     assert chosen == python["best"](in_order, rate_bar, reward_bar, *counts)
@@ -227,6 +233,26 @@ def test_listing_the_flagged_is_the_same(satisfied: list[int], flags: list[int])
     assert found == [kept[n] for n in satisfied if n < len(flags) and flags[n]]
 
 
+def test_kept_conjunctions_are_left_out_of_the_collectors_walks_where_compiled() -> None:
+    """A join the registry keeps, and its terms' tuple, are untracked by the compiled core (they can
+    be in no cycle) and stay tracked in Python; either way they are what they were."""
+    registry = ConjunctionRegistry()
+    for term in TERMS[:2]:
+        registry.single(term)
+    joined = registry.joined(Conjunction((TERMS[0],)), TERMS[1])
+    assert joined == Conjunction(TERMS[:2]) and set(joined.terms) == set(TERMS[:2])
+    assert gc.is_tracked(joined) is (not tables.COMPILED)
+    assert gc.is_tracked(joined.terms) is (not tables.COMPILED)
+    gc.collect()  # an untracked object is still freed by reference counting, and nothing breaks
+    assert registry.joined(Conjunction((TERMS[1],)), TERMS[0]) is joined
+    kept: set[Term] = set(TERMS[:3])
+    tables.untrack(kept)
+    assert gc.is_tracked(kept) is (not tables.COMPILED)
+    tables.untrack(kept)  # again: nothing more happens
+    tables.untrack(7)  # an object the collector never tracks: nothing happens
+    assert kept == set(TERMS[:3])
+
+
 def test_counts_too_large_for_the_compiled_arithmetic_fall_back_to_python() -> None:
     c = Conjunction((TERMS[0],))
     numbers = {NULL: 0, c: 1}
@@ -284,6 +310,12 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
         COMPILED.flagged(bytes(3), b"", [])
     with pytest.raises(ZeroDivisionError):
         COMPILED.table_sums(b"\x01", (), counts, counts, array("q", [1]))
+    with pytest.raises(ZeroDivisionError):
+        COMPILED.sums_by_pool(b"", (), b"\x01", counts, counts, array("q", [1]))
+    with pytest.raises(TypeError):
+        COMPILED.sums_by_pool(b"", (), None, counts, counts, counts)
+    with pytest.raises(TypeError):
+        COMPILED.untrack()
 
 
 @pytest.mark.parametrize("python", ["tables", "everything"])

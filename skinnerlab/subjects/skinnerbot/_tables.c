@@ -598,6 +598,44 @@ PyDoc_STRVAR(table_sums_doc,
              "numbers where the bytes `flags` are non-zero, but for those in the sequence `excluded`, in "
              "ascending order; a rate is r / (counts - baseline), and one never rewarded adds nothing.");
 
+/* The four sums of table_sums, as they are added up. */
+typedef struct {
+    double rates, squares;
+    int64_t total, total_squares;
+} Sums;
+
+/* Adds the reward rate and count of a rewarded `number` to `sums`; -1 and an error set on failure. */
+static int add_rewarded(Sums *sums, const Table *table, Py_ssize_t number)
+{
+    int64_t r, n;
+    if (reading(table, number, 1, &r, &n) < 0) {
+        return -1;
+    }
+    if (n == 0) {
+        PyErr_SetString(PyExc_ZeroDivisionError, "division by zero");
+        return -1;
+    }
+    double rate = (double)r / (double)n;
+    sums->rates += rate;
+    sums->squares += rate * rate;
+    sums->total += r;
+    sums->total_squares += r * r;
+    if (sums->total_squares > EXACT) {
+        PyErr_SetString(PyExc_OverflowError, "a sum beyond what the compiled tables take exactly");
+        return -1;
+    }
+    return 0;
+}
+
+/* Whether the bytes `flags` are non-zero at `number` (zero past their end). */
+static inline int flag_at(const Py_buffer *flags, Py_ssize_t number)
+{
+    return number < flags->len && ((const char *)flags->buf)[number] != 0;
+}
+
+/* The reward counts' length, in numbers. */
+static inline Py_ssize_t rewarded_size(const Table *table) { return table->rewarded.len / 8; }
+
 static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
 {
     if (check_arguments("table_sums", args, nargs, 5, -1, 0, 0) < 0) {
@@ -616,38 +654,13 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
         PyBuffer_Release(&flags);
         return NULL;
     }
-    const char *flag = flags.buf;
-    double rates = 0.0, squares = 0.0;
-    int64_t total = 0, total_squares = 0;
+    Sums sums = {0.0, 0.0, 0, 0};
     /* Only a rewarded number adds anything, and none past the reward counts' end is: the scan
        reads the reward counts first, the flags and exclusions only where one is non-zero. */
     const int64_t *rewards = table.rewarded.buf;
-    Py_ssize_t end = flags.len < table.rewarded.len / 8 ? flags.len : table.rewarded.len / 8;
-    for (Py_ssize_t number = 0; number < end; number++) {
-        if (rewards[number] == 0 || !flag[number] || is_one_of(number, left_out, excluded_size)) {
-            continue;
-        }
-        int64_t r, n;
-        if (reading(&table, number, 0, &r, &n) < 0) {
-            break;
-        }
-        if (r == 0) { /* one never rewarded adds nothing: its samples are not read */
-            continue;
-        }
-        if (reading(&table, number, 1, &r, &n) < 0) {
-            break;
-        }
-        if (n == 0) {
-            PyErr_SetString(PyExc_ZeroDivisionError, "division by zero");
-            break;
-        }
-        double rate = (double)r / (double)n;
-        rates += rate;
-        squares += rate * rate;
-        total += r;
-        total_squares += r * r;
-        if (total_squares > EXACT) {
-            PyErr_SetString(PyExc_OverflowError, "a sum beyond what the compiled tables take exactly");
+    for (Py_ssize_t number = 0, end = rewarded_size(&table); number < end; number++) {
+        if (rewards[number] != 0 && flag_at(&flags, number) && !is_one_of(number, left_out, excluded_size) &&
+            add_rewarded(&sums, &table, number) < 0) {
             break;
         }
     }
@@ -656,7 +669,61 @@ static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t 
     if (PyErr_Occurred()) {
         return NULL;
     }
-    return Py_BuildValue("[dddd]", rates, squares, (double)total, (double)total_squares);
+    return Py_BuildValue("[dddd]", sums.rates, sums.squares, (double)sums.total, (double)sums.total_squares);
+}
+
+PyDoc_STRVAR(sums_by_pool_doc,
+             "sums_by_pool(one_term, excluded, own, counts, baseline, rewarded) -> list\n\n"
+             "table_sums(one_term, excluded, counts, baseline, rewarded) followed by "
+             "table_sums(own, (), counts, baseline, rewarded), eight sums from one scan: a reinforcer's "
+             "one-term conjunctions, and its own (the null and larger ones), each in ascending order.");
+
+static PyObject *sums_by_pool(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("sums_by_pool", args, nargs, 6, -1, 0, 0) < 0) {
+        return NULL;
+    }
+    Py_ssize_t left_out[8], excluded_size = excluded_numbers(args[1], left_out);
+    if (excluded_size < 0) {
+        return NULL;
+    }
+    Py_buffer one_term, own;
+    if (PyObject_GetBuffer(args[0], &one_term, PyBUF_SIMPLE) < 0) {
+        return NULL;
+    }
+    if (PyObject_GetBuffer(args[2], &own, PyBUF_SIMPLE) < 0) {
+        PyBuffer_Release(&one_term);
+        return NULL;
+    }
+    Table table;
+    if (table_of(args + 3, &table) < 0) {
+        PyBuffer_Release(&one_term);
+        PyBuffer_Release(&own);
+        return NULL;
+    }
+    Sums singles = {0.0, 0.0, 0, 0}, larger = {0.0, 0.0, 0, 0};
+    const int64_t *rewards = table.rewarded.buf;
+    for (Py_ssize_t number = 0, end = rewarded_size(&table); number < end; number++) {
+        if (rewards[number] == 0) {
+            continue;
+        }
+        if (flag_at(&one_term, number) && !is_one_of(number, left_out, excluded_size) &&
+            add_rewarded(&singles, &table, number) < 0) {
+            break;
+        }
+        if (flag_at(&own, number) && add_rewarded(&larger, &table, number) < 0) {
+            break;
+        }
+    }
+    release(&table);
+    PyBuffer_Release(&one_term);
+    PyBuffer_Release(&own);
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    return Py_BuildValue("[dddddddd]", singles.rates, singles.squares, (double)singles.total,
+                         (double)singles.total_squares, larger.rates, larger.squares, (double)larger.total,
+                         (double)larger.total_squares);
 }
 
 PyDoc_STRVAR(best_doc,
@@ -744,14 +811,29 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
     return scores;
 }
 
+PyDoc_STRVAR(untrack_doc,
+             "untrack(object) -> None\n\n"
+             "Stop the cyclic garbage collector tracking `object`, which must be in no reference cycle "
+             "(tables.untrack: a kept conjunction, a set of terms); reference counting frees it as before.");
+
+static PyObject *untrack(PyObject *module, PyObject *object)
+{
+    if (PyObject_IS_GC(object) && PyObject_GC_IsTracked(object)) {
+        PyObject_GC_UnTrack(object);
+    }
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"count_satisfied", (PyCFunction)(void (*)(void))count_satisfied, METH_FASTCALL, count_satisfied_doc},
     {"count_rewarded", (PyCFunction)(void (*)(void))count_rewarded, METH_FASTCALL, count_rewarded_doc},
     {"table_numbers", (PyCFunction)(void (*)(void))table_numbers, METH_FASTCALL, table_numbers_doc},
     {"flagged", (PyCFunction)(void (*)(void))flagged, METH_FASTCALL, flagged_doc},
     {"table_sums", (PyCFunction)(void (*)(void))table_sums, METH_FASTCALL, table_sums_doc},
+    {"sums_by_pool", (PyCFunction)(void (*)(void))sums_by_pool, METH_FASTCALL, sums_by_pool_doc},
     {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},
     {"merits", (PyCFunction)(void (*)(void))merits, METH_FASTCALL, merits_doc},
+    {"untrack", (PyCFunction)untrack, METH_O, untrack_doc},
     {NULL, NULL, 0, NULL},
 };
 

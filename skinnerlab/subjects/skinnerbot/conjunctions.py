@@ -16,7 +16,7 @@ from collections.abc import Iterable, Iterator, MutableMapping
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import TemporalTag, Term
-from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied, flagged
+from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied, flagged, untrack
 
 __all__ = ["NULL", "ConjunctionRegistry", "Counts", "reach", "term_order"]
 
@@ -169,6 +169,8 @@ class ConjunctionRegistry:
                     term_order(each)
             found = Conjunction.of_distinct(tuple(sorted(key, key=order.__getitem__)))
             self._by_terms[found] = found  # a conjunction is its set of terms: it is its own key
+            untrack(found)  # it and its terms' tuple hold interned terms only: in no cycle
+            untrack(found.terms)
         return found
 
     def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:

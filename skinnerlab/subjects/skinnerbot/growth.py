@@ -15,7 +15,7 @@ from array import array
 from skinnerlab.parameters import SkinnerbotParameters
 from skinnerlab.subjects.skinnerbot.conjunctions import NULL, ConjunctionRegistry
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
-from skinnerlab.subjects.skinnerbot.tables import NUMBER, best, table_sums
+from skinnerlab.subjects.skinnerbot.tables import NUMBER, best, sums_by_pool, untrack
 
 __all__ = ["grow"]
 
@@ -31,8 +31,8 @@ def grow(state: ReinforcerState, table: bytes, registry: ConjunctionRegistry, pa
     # The population statistics of rates and reward counts: over the single terms alone (the
     # best predicates) and over the whole table (the best conjunctions), each summed in the order
     # the conjunctions were kept.
-    sums = table_sums(registry.one_term, excluded, *counts)
-    larger_sums = table_sums(state.own, (), *counts)  # the null conjunction and the larger ones
+    pools = sums_by_pool(registry.one_term, excluded, state.own, *counts)
+    sums, larger_sums = pools[:4], pools[4:]  # larger_sums: the null conjunction and the larger ones
     whole = [a + b for a, b in zip(sums, larger_sums, strict=True)]
     size = singles_size + 1 + len(state.larger)
     rate_bar, reward_bar = _bars(whole, size, parameters.best_sd)
@@ -57,6 +57,7 @@ def grow(state: ReinforcerState, table: bytes, registry: ConjunctionRegistry, pa
         done = extended.get(conjunction)
         if done is None:
             done = extended[conjunction] = set()
+            untrack(done)  # a set of interned terms, kept for good: in no cycle
             terms = singles
         elif wanted <= done:
             continue  # joined with each of these terms before: the joins are in the table

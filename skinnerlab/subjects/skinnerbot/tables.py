@@ -9,7 +9,9 @@ reads 0. ``pip install`` builds these passes in C (``_tables.c``) when the machi
 compiler; each C function does the same operations in the same order as its Python twin here, so a
 run is bit for bit the same either way (docs/model.md, "Speed"). Without the compiled module, or
 with the environment variable ``SKINNERLAB_PURE_PYTHON=1`` set before skinnerlab is imported, the
-Python below runs. :data:`COMPILED` says which.
+Python below runs. :data:`COMPILED` says which. The compiled module also lets the learner take
+the objects it keeps for good, and that can be in no reference cycle, out of the garbage
+collector's walks (:func:`untrack`).
 """
 
 from __future__ import annotations
@@ -34,8 +36,10 @@ __all__ = [
     "count_satisfied",
     "flagged",
     "merits",
+    "sums_by_pool",
     "table_numbers",
     "table_sums",
+    "untrack",
 ]
 
 #: The array type code of the counts: signed 64-bit ints (a count past 2**63 - 1 is an OverflowError).
@@ -154,6 +158,26 @@ def table_sums(
     return [rates, squares, float(total), float(total_squares)]
 
 
+_python_table_sums = table_sums  # the Python pass, which sums_by_pool's twin repeats
+
+
+def sums_by_pool(
+    one_term: bytes | bytearray,
+    excluded: Collection[int],
+    own: bytes | bytearray,
+    counts: Sequence[int],
+    baseline: Sequence[int],
+    rewarded: Sequence[int],
+) -> list[float]:
+    """Growth's two pools: the :func:`table_sums` of a reinforcer's one-term conjunctions (where
+    ``one_term`` is non-zero, but for ``excluded``), then those of its own (where ``own`` is:
+    the null and larger ones); eight sums, each pool's in ascending order (one scan, compiled)."""
+    return [
+        *_python_table_sums(one_term, excluded, counts, baseline, rewarded),
+        *_python_table_sums(own, (), counts, baseline, rewarded),
+    ]
+
+
 def best(
     numbers: bytes,
     rate_bar: float,
@@ -181,6 +205,14 @@ def merits(numbers: bytes, counts: Sequence[int], baseline: Sequence[int], rewar
         r = _at(rewarded, number)
         scores.append(merit(r, counts[number] - _at(baseline, number)) if r else 0.0)
     return scores
+
+
+def untrack(kept: object) -> None:
+    """Tell the cyclic garbage collector to stop tracking ``kept``, an object that can be in no
+    reference cycle (a kept conjunction, or a set of terms: terms are interned and point at no
+    container), so that its collections do not walk the thousands the learner keeps; reference
+    counting frees it as before. In Python this does nothing (the ``gc`` module cannot untrack),
+    and the run is the same either way."""
 
 
 def _compiled() -> ModuleType | None:
@@ -217,6 +249,7 @@ PYTHON: dict[str, Callable[..., Any]] = {
     "flagged": flagged,
     "table_numbers": table_numbers,
     "table_sums": table_sums,
+    "sums_by_pool": sums_by_pool,
     "best": best,
     "merits": merits,
 }
@@ -232,5 +265,7 @@ if _module is not None:
     flagged = _module.flagged
     table_numbers = _module.table_numbers
     table_sums = _exact(_module.table_sums, table_sums)
+    sums_by_pool = _exact(_module.sums_by_pool, sums_by_pool)
     best = _exact(_module.best, best)
     merits = _exact(_module.merits, merits)
+    untrack = _module.untrack
