@@ -287,18 +287,20 @@ class Acting(Subject, Generic[P]):
         """The action of the best predictor that can be satisfied now, or a random one (§2.5), saying which:
         an exploration draw (``exploration``), no predictor it can satisfy (``clueless``), a predictor of the
         action's own goal (``predictor``) or of a CAN goal another predictor requested (``request``)."""
+        # Decision's fields in order (action, predictor, requested_by, internal, stop, chosen):
+        # passed by position, a NamedTuple is made a third faster than by keyword, once a step
         if not available:
-            return Decision(None, internal=internal, chosen="idle")
+            return Decision(None, None, None, internal, False, "idle")
         exploration = self.parameters.exploration
         if exploration > 0 and self.rng.random() < exploration:
-            return Decision(self._any_of(available), internal=internal, chosen="exploration")
+            return Decision(self._any_of(available), None, None, internal, False, "exploration")
         chosen = self._best(available, here)
         if chosen is None:
-            return Decision(self._any_of(available), internal=internal, chosen="clueless")
+            return Decision(self._any_of(available), None, None, internal, False, "clueless")
         action, predictor, requester = chosen
         if requester is None:
-            return Decision(action, predictor.id, internal=internal, chosen="predictor")
-        return Decision(action, predictor.id, requester.id, internal=internal, chosen="request")
+            return Decision(action, predictor.id, None, internal, False, "predictor")
+        return Decision(action, predictor.id, requester.id, internal, False, "request")
 
     def _any_of(self, available: frozenset[Predicate]) -> Predicate:
         """An action at random (exploring, or clueless), drawn in a fixed order for reproducibility."""

@@ -37,6 +37,28 @@ def term_order(term: Term) -> tuple[int, str]:
     return found
 
 
+def _sorted(terms: Iterable[Term]) -> tuple[Term, ...]:
+    """``terms`` in the paper's order (:func:`term_order`)."""
+    order = _ORDER
+    for each in terms:  # each term's place, worked out once, then read at C speed by sorted
+        if each not in order:
+            term_order(each)
+    return tuple(sorted(terms, key=order.__getitem__))
+
+
+def _in_order(ordered: tuple[Term, ...], term: Term) -> tuple[Term, ...]:
+    """``ordered`` (terms in the paper's order, :func:`term_order`) with ``term``, not among them,
+    put in its place: what sorting them all gives, since no two terms have the same place."""
+    place = term_order(term)
+    for at, each in enumerate(ordered):
+        if term_order(each) > place:
+            return (*ordered[:at], term, *ordered[at:])
+    return (*ordered, term)
+
+
+_of_distinct = Conjunction.of_distinct  # looked up once: a join makes about one a step
+
+
 def reach(values: array[int] | bytearray, size: int) -> None:
     """Extend ``values`` with zeros to at least ``size`` items (a number past the end reads 0)."""
     missing = size - len(values)
@@ -163,11 +185,7 @@ class ConjunctionRegistry:
         key = conjunction | single if single is not None else frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            order = _ORDER
-            for each in key:  # each term's place, worked out once, then read at C speed by sorted
-                if each not in order:
-                    term_order(each)
-            found = Conjunction.of_distinct(tuple(sorted(key, key=order.__getitem__)))
+            found = _of_distinct(_in_order(conjunction.terms, term) if len(key) > len(conjunction) else _sorted(key))
             self._by_terms[found] = found  # a conjunction is its set of terms: it is its own key
             untrack(found)  # it and its terms' tuple hold interned terms only: in no cycle
             untrack(found.terms)
