@@ -233,6 +233,58 @@ def test_listing_the_flagged_is_the_same(satisfied: list[int], flags: list[int])
     assert found == [kept[n] for n in satisfied if n < len(flags) and flags[n]]
 
 
+CONJUNCTIONS = [NULL, *(Conjunction((term,)) for term in TERMS[:6]), Conjunction(TERMS[:2]), Conjunction(TERMS[2:5])]
+
+
+@needs_compiled
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.integers(0, len(CONJUNCTIONS) - 1), max_size=12),
+    st.data(),
+    st.integers(0, 60),
+    st.integers(0, 20),
+    st.sampled_from([0.0, 0.3, 0.5, 2.0]),
+)
+def test_creations_candidates_are_the_same_compiled(
+    places: list[int], data: st.DataObject, t: int, cooldown: int, min_merit: float
+) -> None:
+    """top_candidates in C and in Python: the same top and the same tied conjunctions, in order,
+    ties included (scores drawn from a few values, so that they tie often)."""
+    assert COMPILED is not None
+    numbers = array(tables.NUMBER, [0, *places]).tobytes()
+    scores = data.draw(st.lists(st.sampled_from([0.0, 0.25, 0.5, 0.5 + 1e-13, 0.9]), min_size=len(places) + 1))
+    taken = set(data.draw(st.lists(st.sampled_from(CONJUNCTIONS), max_size=3)))
+    deleted = data.draw(st.dictionaries(st.sampled_from(CONJUNCTIONS), st.integers(0, 60), max_size=3))
+    arguments = (numbers, scores, CONJUNCTIONS, taken, deleted, t, cooldown, min_merit)
+    top, tied = COMPILED.top_candidates(*arguments)
+    python_top, python_tied = tables.PYTHON["top_candidates"](*arguments)
+    assert top.hex() == python_top.hex() and tied == python_tied
+    candidates = [  # what §2.6 says, read plainly: every candidate's score, then those at the top
+        (score, c)
+        for score, c in zip(scores[1:], (CONJUNCTIONS[n] for n in places), strict=False)
+        if c not in taken and not (c in deleted and t - deleted[c] < cooldown)
+    ]
+    assert top == max((score for score, _ in candidates), default=-1.0)
+    good_enough = top >= 0.0 and not (min_merit and top < min_merit)
+    assert tied == ([c for score, c in candidates if score >= top - 1e-12] if good_enough else [])
+
+
+@needs_compiled
+def test_creations_candidates_refuse_wrong_arguments() -> None:
+    assert COMPILED is not None
+    numbers = array(tables.NUMBER, [0, 1]).tobytes()
+    with pytest.raises(IndexError, match="fewer scores"):
+        COMPILED.top_candidates(numbers, [0.0], CONJUNCTIONS, set(), {}, 0, 0, 0.0)
+    with pytest.raises(IndexError, match="past the end"):
+        COMPILED.top_candidates(numbers, [0.0, 1.0], [NULL], set(), {}, 0, 0, 0.0)
+    with pytest.raises(TypeError):
+        COMPILED.top_candidates(numbers, [0.0, 1.0], CONJUNCTIONS, [], {}, 0, 0, 0.0)
+    with pytest.raises(TypeError):
+        COMPILED.top_candidates(numbers, [0.0, "a"], CONJUNCTIONS, set(), {}, 0, 0, 0.0)
+    with pytest.raises(TypeError):
+        COMPILED.top_candidates(numbers, [0.0, 1.0], CONJUNCTIONS, set(), {CONJUNCTIONS[1]: "a"}, 0, 5, 0.0)
+
+
 def test_kept_conjunctions_are_left_out_of_the_collectors_walks_where_compiled() -> None:
     """A join the registry keeps, and its terms' tuple, are untracked by the compiled core (they can
     be in no cycle) and stay tracked in Python; either way they are what they were."""

@@ -811,6 +811,103 @@ static PyObject *merits(PyObject *module, PyObject *const *args, Py_ssize_t narg
     return scores;
 }
 
+PyDoc_STRVAR(top_candidates_doc,
+             "top_candidates(numbers, scores, kept, taken, deleted, t, cooldown, min_merit) -> tuple\n\n"
+             "Creation's candidates (tables.top_candidates): of kept[number] for each of `numbers` (uint32 "
+             "bytes) but the first, those not in the set `taken` nor in the dict `deleted` at a step fewer "
+             "than `cooldown` before `t`; the top of their `scores` (-1.0 if none) and the list of those "
+             "within 1e-12 of it, in order (empty if the top is below 0 or, when it is non-zero, `min_merit`).");
+
+/* Whether kept[number] is a candidate (put in *found, borrowed): 1 or 0, or -1 and an error set. */
+static int candidate(PyObject *kept, uint32_t number, PyObject *taken, PyObject *deleted, long long t,
+                     long long cooldown, PyObject **found)
+{
+    if ((Py_ssize_t)number >= PyList_GET_SIZE(kept)) {
+        PyErr_SetString(PyExc_IndexError, "a conjunction's number is past the end of those kept");
+        return -1;
+    }
+    PyObject *conjunction = *found = PyList_GET_ITEM(kept, number);
+    int in = PySet_Contains(taken, conjunction);
+    if (in != 0) {
+        return in < 0 ? -1 : 0;
+    }
+    PyObject *when = PyDict_GetItemWithError(deleted, conjunction); /* borrowed */
+    if (when == NULL) {
+        return PyErr_Occurred() ? -1 : 1;
+    }
+    long long step = PyLong_AsLongLong(when);
+    if (step == -1 && PyErr_Occurred()) {
+        return -1;
+    }
+    return t - step < cooldown ? 0 : 1;
+}
+
+/* The score at place `at` of the list `scores` into *score: 0, or -1 and an error set. */
+static int score_at(PyObject *scores, Py_ssize_t at, double *score)
+{
+    if (at >= PyList_GET_SIZE(scores)) {
+        PyErr_SetString(PyExc_IndexError, "fewer scores than numbers");
+        return -1;
+    }
+    *score = PyFloat_AsDouble(PyList_GET_ITEM(scores, at));
+    return *score == -1.0 && PyErr_Occurred() ? -1 : 0;
+}
+
+static PyObject *top_candidates(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("top_candidates", args, nargs, 8, 1, 4, 5) < 0) {
+        return NULL;
+    }
+    PyObject *scores = args[1], *kept = args[2], *taken = args[3], *deleted = args[4], *conjunction;
+    const char *numbers;
+    Py_ssize_t size;
+    if (numbers_in(args[0], "numbers", &numbers, &size) < 0) {
+        return NULL;
+    }
+    if (!PyList_Check(kept) || !PyAnySet_Check(taken)) {
+        PyErr_SetString(PyExc_TypeError, "top_candidates: kept must be a list, taken a set");
+        return NULL;
+    }
+    long long t = PyLong_AsLongLong(args[5]), cooldown = PyLong_AsLongLong(args[6]);
+    double min_merit = PyFloat_AsDouble(args[7]), top = -1.0, score;
+    if (PyErr_Occurred()) {
+        return NULL;
+    }
+    /* the top: a conjunction is tested for being a candidate only where it would raise the top so far */
+    for (Py_ssize_t at = 1; at < size; at++) {
+        if (score_at(scores, at, &score) < 0) {
+            return NULL;
+        }
+        if (score > top) {
+            int allowed = candidate(kept, word_at(numbers + 4 * at), taken, deleted, t, cooldown, &conjunction);
+            if (allowed < 0) {
+                return NULL;
+            }
+            if (allowed) {
+                top = score;
+            }
+        }
+    }
+    PyObject *tied = PyList_New(0);
+    if (tied == NULL || top < 0.0 || (min_merit != 0.0 && top < min_merit)) {
+        return tied == NULL ? NULL : Py_BuildValue("(dN)", top, tied);
+    }
+    for (Py_ssize_t at = 1; at < size; at++) {
+        if (score_at(scores, at, &score) < 0) {
+            Py_DECREF(tied);
+            return NULL;
+        }
+        if (score >= top - 1e-12) {
+            int allowed = candidate(kept, word_at(numbers + 4 * at), taken, deleted, t, cooldown, &conjunction);
+            if (allowed < 0 || (allowed && PyList_Append(tied, conjunction) < 0)) {
+                Py_DECREF(tied);
+                return NULL;
+            }
+        }
+    }
+    return Py_BuildValue("(dN)", top, tied);
+}
+
 PyDoc_STRVAR(untrack_doc,
              "untrack(object) -> None\n\n"
              "Stop the cyclic garbage collector tracking `object`, which must be in no reference cycle "
@@ -833,6 +930,7 @@ static PyMethodDef methods[] = {
     {"sums_by_pool", (PyCFunction)(void (*)(void))sums_by_pool, METH_FASTCALL, sums_by_pool_doc},
     {"best", (PyCFunction)(void (*)(void))best, METH_FASTCALL, best_doc},
     {"merits", (PyCFunction)(void (*)(void))merits, METH_FASTCALL, merits_doc},
+    {"top_candidates", (PyCFunction)(void (*)(void))top_candidates, METH_FASTCALL, top_candidates_doc},
     {"untrack", (PyCFunction)untrack, METH_O, untrack_doc},
     {NULL, NULL, 0, NULL},
 };

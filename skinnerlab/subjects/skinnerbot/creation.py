@@ -10,12 +10,11 @@ are tied; ``picks_on_tie`` of them are chosen at random (§2.6 says two; the def
 from __future__ import annotations
 
 import random
-from array import array
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.subjects.skinnerbot.conjunctions import ConjunctionRegistry
 from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
-from skinnerlab.subjects.skinnerbot.tables import NUMBER, merits
+from skinnerlab.subjects.skinnerbot.tables import merits, top_candidates
 
 __all__ = ["chosen"]
 
@@ -33,31 +32,15 @@ def chosen(
 ) -> list[Conjunction]:
     """The conjunctions to make predictors of ``state``'s reinforcer at step ``t``; ``table`` is
     the numbers of the satisfied conjunctions of its table (uint32s, the null conjunction's first)."""
-    numbers = array(NUMBER, table)
     scores = merits(table, registry.counts, state.baseline_counts, state.reward_counts)
-    kept = registry.kept
     taken = {p.conjunction for p in state.predictors}
     deleted = state.deleted if cooldown else {}
-    # The top merit among the candidates: the table's conjunctions but the null one (the first),
-    # those that are its predictors already and those displaced too recently to be proposed
-    # again. Only a conjunction that would raise the top so far is tested for being one.
-    top = -1.0  # below every merit
-    for at in range(1, len(numbers)):
-        score = scores[at]
-        if score > top:
-            c = kept[numbers[at]]
-            if not (c in taken or (c in deleted and t - deleted[c] < cooldown)):
-                top = score
-    if top < 0.0:
-        return []  # no candidate
-    if min_merit and top < min_merit:
-        return []  # no candidate good enough (creation_min_merit; §2.6 has no floor)
-    tied = []
-    for at in range(1, len(numbers)):
-        if scores[at] >= top - 1e-12:
-            c = kept[numbers[at]]
-            if not (c in taken or (c in deleted and t - deleted[c] < cooldown)):
-                tied.append(c)
+    # The top merit among the candidates, and those tied at it (none below creation_min_merit,
+    # §2.6 has no floor): the table's conjunctions but the null one (the first), those that are
+    # its predictors already and those displaced too recently to be proposed again.
+    _, tied = top_candidates(table, scores, registry.kept, taken, deleted, t, cooldown, min_merit)
+    if not tied:
+        return []  # no candidate, or none good enough
     fewest = min(len(c) for c in tied)
     tied = sorted((c for c in tied if len(c) == fewest), key=str)
     return rng.sample(tied, min(picks, len(tied)))

@@ -39,6 +39,7 @@ __all__ = [
     "sums_by_pool",
     "table_numbers",
     "table_sums",
+    "top_candidates",
     "untrack",
 ]
 
@@ -207,6 +208,39 @@ def merits(numbers: bytes, counts: Sequence[int], baseline: Sequence[int], rewar
     return scores
 
 
+def top_candidates(
+    numbers: bytes,
+    scores: list[float],
+    kept: list[Conjunction],
+    taken: Collection[Conjunction],
+    deleted: Mapping[Conjunction, int],
+    t: int,
+    cooldown: int,
+    min_merit: float,
+) -> tuple[float, list[Conjunction]]:
+    """Creation's candidates (§2.6; docs/model.md R20): of the conjunctions ``kept[number]`` at
+    ``numbers`` (uint32s) but the first (the null one), those not ``taken`` nor deleted fewer than
+    ``cooldown`` steps before ``t``. Returns the top of their ``scores`` (-1.0 if there is none)
+    and those within 1e-12 of it, in order; none if the top is below 0, or below a non-zero
+    ``min_merit``. A conjunction is tested for being a candidate only where its score would raise
+    the top so far (``tests/subjects/test_creation.py`` checks this against §2.6 as written)."""
+    table = array(NUMBER, numbers)
+
+    def allowed(c: Conjunction) -> bool:
+        return not (c in taken or (c in deleted and t - deleted[c] < cooldown))
+
+    top = -1.0  # below every merit
+    for at in range(1, len(table)):
+        score = scores[at]
+        if score > top and allowed(kept[table[at]]):
+            top = score
+    if top < 0.0 or (min_merit and top < min_merit):
+        return top, []
+    return top, [
+        kept[table[at]] for at in range(1, len(table)) if scores[at] >= top - 1e-12 and allowed(kept[table[at]])
+    ]
+
+
 def untrack(kept: object) -> None:
     """Tell the cyclic garbage collector to stop tracking ``kept``, an object that can be in no
     reference cycle (a kept conjunction, or a set of terms: terms are interned and point at no
@@ -252,6 +286,7 @@ PYTHON: dict[str, Callable[..., Any]] = {
     "sums_by_pool": sums_by_pool,
     "best": best,
     "merits": merits,
+    "top_candidates": top_candidates,
 }
 
 _module = _compiled()
@@ -268,4 +303,5 @@ if _module is not None:
     sums_by_pool = _exact(_module.sums_by_pool, sums_by_pool)
     best = _exact(_module.best, best)
     merits = _exact(_module.merits, merits)
+    top_candidates = _module.top_candidates
     untrack = _module.untrack
