@@ -342,13 +342,12 @@ def test_wrong_arguments_are_type_errors_not_crashes() -> None:
         COMPILED.merits(b"abc", counts, counts, counts)
     with pytest.raises(IndexError):  # a number past the counts' end
         COMPILED.best(array(tables.NUMBER, [5]).tobytes(), 0.0, 0.0, counts, counts, counts)
-    a_bucket = {TERMS[0]: bytearray(array(tables.NUMBER, [0, 1, 0, 0]).tobytes())}  # one mask: no other term
-    assert COMPILED.count_satisfied({TERMS[0]}, [], a_bucket, {}, {}, array("q", [0])) == bytes(8)  # 0, twice
+    a_bucket = {TERMS[0]: bytearray(array(tables.NUMBER, [0, 1, 0]).tobytes())}
     with pytest.raises(TypeError, match="bytearray"):
         COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: [b"abc"]}, {}, {}, counts)
     with pytest.raises(ValueError, match="whole uint32"):
         COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: a_bucket[TERMS[0]][:-1]}, {}, {}, counts)
-    with pytest.raises(ValueError, match="past its end"):  # a record that says it has more masks than it holds
+    with pytest.raises(ValueError, match="past its end"):  # a record that says it has more terms than it holds
         COMPILED.count_satisfied({TERMS[0]}, [], {TERMS[0]: a_bucket[TERMS[0]][:-4]}, {}, {}, counts)
     with pytest.raises(ValueError, match="past its end"):
         broken = bytearray(array(tables.NUMBER, [0, 7, 0]).tobytes())

@@ -200,9 +200,8 @@ PyDoc_STRVAR(count_satisfied_doc,
              "(the null conjunction), each of the list `singles` (by its number in `numbers`), and each "
              "conjunction of buckets[term], for each term of `terms`, whose other terms all held. Returns "
              "the numbers counted, in that order, as uint32s (native order). A bucket is a bytearray of "
-             "uint32 records, one for each conjunction indexed under the term: its number, a count k, and "
-             "k 64-bit words of its other terms' bits (by their numbers in `term_ids`), each word as two "
-             "uint32s, the low half first.");
+             "uint32 records, one for each conjunction indexed under the term: its number, how many other "
+             "terms it has, and their numbers in `term_ids`.");
 
 /* The uint32 at `bytes` (read whole, wherever it is aligned). */
 static inline uint32_t word_at(const char *bytes)
@@ -212,13 +211,12 @@ static inline uint32_t word_at(const char *bytes)
     return word;
 }
 
-/* Whether every bit of the `size` 64-bit words at `bits` (each two uint32s, the low half first) is
-   set in `held`, `words` 64-bit words of bits by term number (none set past them). */
-static inline int all_held(const char *bits, uint32_t size, const uint64_t *held, size_t words)
+/* Whether every term numbered in `ids` (`size` uint32s) is marked in `held`, bits by number up to `limit`. */
+static inline int all_held(const char *ids, uint32_t size, const uint64_t *held, uint64_t limit)
 {
     for (uint32_t at = 0; at < size; at++) {
-        uint64_t needed = (uint64_t)word_at(bits + 8 * (size_t)at) | (uint64_t)word_at(bits + 8 * (size_t)at + 4) << 32;
-        if (needed & ~(at < words ? held[at] : 0)) {
+        uint32_t id = word_at(ids + 4 * (size_t)at);
+        if (id >= limit || !((held[id >> 6] >> (id & 63)) & 1)) {
             return 0;
         }
     }
@@ -264,21 +262,22 @@ static int count_bucket(const char *records, Py_ssize_t size, const uint64_t *he
         PyErr_SetString(PyExc_ValueError, "a bucket must be whole uint32 records");
         return -1;
     }
+    const uint64_t limit = (uint64_t)words * 64;
     const char *end = records + size;
     while (records < end) {
         Py_ssize_t left = (end - records) / 4; /* uint32s left, this record's included */
-        uint32_t masks = left < 2 ? 0 : word_at(records + 4);
-        if (left < 2 || (Py_ssize_t)masks > (left - 2) / 2) {
+        uint32_t others = left < 2 ? 0 : word_at(records + 4);
+        if (left < 2 || (Py_ssize_t)others > left - 2) {
             PyErr_SetString(PyExc_ValueError, "a bucket's record runs past its end");
             return -1;
         }
-        if (all_held(records + 8, masks, held, words)) {
+        if (all_held(records + 8, others, held, limit)) {
             uint32_t number = word_at(records);
             if (increment(counts, number) < 0 || append_number(satisfied, number) < 0) {
                 return -1;
             }
         }
-        records += 4 * (2 + 2 * (size_t)masks);
+        records += 4 * (2 + (size_t)others);
     }
     return 0;
 }

@@ -46,23 +46,6 @@ def _sorted(terms: Iterable[Term]) -> tuple[Term, ...]:
     return tuple(sorted(terms, key=order.__getitem__))
 
 
-def _in_order(terms: tuple[Term, ...], term: Term) -> tuple[Term, ...] | None:
-    """``terms`` with ``term``, not among them, put in its place, if ``terms`` are in the paper's
-    order (:func:`term_order`; None if not): what sorting them all gives, since no two terms have
-    the same place. A conjunction the registry made is in that order; one made elsewhere may not be."""
-    place = term_order(term)
-    at = len(terms)  # where it goes: after them all unless one comes after it
-    last: tuple[int, str] | None = None
-    for index, each in enumerate(terms):
-        own = term_order(each)
-        if last is not None and own <= last:
-            return None
-        if at == len(terms) and own > place:
-            at = index
-        last = own
-    return (*terms[:at], term, *terms[at:])
-
-
 _of_distinct = Conjunction.of_distinct  # looked up once: a join makes about one a step
 
 
@@ -127,9 +110,8 @@ class ConjunctionRegistry:
         self.satisfied: bytes = b""
         self._single: dict[Term, Conjunction] = {}
         self._singles_counted = 0  # how many of the satisfied were one-term conjunctions
-        # the conjunctions indexed under each term, as uint32 records (number, then the bits of its
-        # other terms by their numbers in _term_ids, as 64-bit masks): what the count reads
-        # (tables.count_satisfied)
+        # the conjunctions indexed under each term, as uint32 records (number, how many other
+        # terms, their numbers in _term_ids): what the count reads (tables.count_satisfied)
         self._buckets: dict[Term, bytearray] = {}
         self._term_ids: dict[Term, int] = {}
         self._size: dict[Term, int] = {}  # how many conjunctions each bucket holds
@@ -193,8 +175,7 @@ class ConjunctionRegistry:
         key = conjunction | single if single is not None else frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            ordered = _in_order(conjunction.terms, term) if len(key) > len(conjunction) else None
-            found = _of_distinct(ordered if ordered is not None else _sorted(key))
+            found = _of_distinct(_sorted(key))
             self._by_terms[found] = found  # a conjunction is its set of terms: it is its own key
             untrack(found)  # it and its terms' tuple hold interned terms only: in no cycle
             untrack(found.terms)
@@ -236,16 +217,9 @@ class ConjunctionRegistry:
             ):
                 key, key_count, key_size = term, count, size
         assert key is not None, "a kept conjunction has two or more terms"
-        ids, needed = self._term_ids, 0  # the bits of its other terms, by their numbers
-        for term in conjunction.terms:
-            if term is not key:
-                needed |= 1 << ids.setdefault(term, len(ids))
-        masks = (needed.bit_length() + 63) >> 6  # 64-bit words of them, each two uint32s, low half first
-        record = array(NUMBER, [number, masks])
-        for _ in range(masks):
-            record.append(needed & 0xFFFFFFFF)
-            record.append(needed >> 32 & 0xFFFFFFFF)
-            needed >>= 64
+        ids = self._term_ids
+        others = [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key]
+        record = array(NUMBER, [number, len(others), *others]).tobytes()
         bucket = self._buckets.get(key)
         if bucket is None:
             self._buckets[key] = bytearray(record)

@@ -68,20 +68,16 @@ def count_satisfied(
 
     Returns the numbers of every conjunction counted (null, singles, larger, in that order) as
     uint32s. ``buckets[term]`` holds a record of uint32s for each conjunction indexed under ``term``,
-    in the order they were indexed: its number, a count k, and k 64-bit words of the bits of its
-    other terms (bit ``term_ids[term]``), each word as two uint32s, the low half first; so a record
-    is tested with one mask a word. One bytearray a bucket, read in place, keeps the compiled count
-    on memory it reads in order."""
+    in the order they were indexed: its number, how many other terms it has, and their numbers in
+    ``term_ids``. One bytearray a bucket, read in place, keeps the compiled count on memory it
+    reads in order."""
     satisfied = array(NUMBER, [0])
     counts[0] += 1
     for single in singles:
         number = numbers[single]
         counts[number] += 1
         satisfied.append(number)
-    held = 0  # the terms that held, as bits by their numbers in term_ids
-    for term in terms:
-        if term in term_ids:
-            held |= 1 << term_ids[term]
+    held = {term_ids[term] for term in terms if term in term_ids}
     for term in terms:
         bucket = buckets.get(term)
         if bucket is None:
@@ -89,13 +85,9 @@ def count_satisfied(
         records = array(NUMBER, bytes(bucket))
         at, end = 0, len(records)
         while at < end:
-            number, masks = records[at], records[at + 1]
-            needed = 0
-            for word in range(masks):  # 64-bit words, each two uint32s, the low half first
-                low, high = records[at + 2 + 2 * word], records[at + 3 + 2 * word]
-                needed |= (low | high << 32) << (64 * word)
-            at += 2 + 2 * masks
-            if not needed & ~held:
+            number, others = records[at], records[at + 1]
+            at += 2 + others
+            if held.issuperset(records[at - others : at]):
                 counts[number] += 1
                 satisfied.append(number)
     return satisfied.tobytes()
