@@ -46,6 +46,16 @@ def _sorted(terms: Iterable[Term]) -> tuple[Term, ...]:
     return tuple(sorted(terms, key=order.__getitem__))
 
 
+def _in_order(terms: tuple[Term, ...], term: Term) -> tuple[Term, ...]:
+    """``terms``, in the paper's order (:func:`term_order`), with ``term``, not among them, put in
+    its place: what sorting them all gives, since no two terms have the same place."""
+    place = term_order(term)
+    for at, each in enumerate(terms):
+        if term_order(each) > place:
+            return (*terms[:at], term, *terms[at:])
+    return (*terms, term)
+
+
 _of_distinct = Conjunction.of_distinct  # looked up once: a join makes about one a step
 
 
@@ -175,7 +185,13 @@ class ConjunctionRegistry:
         key = conjunction | single if single is not None else frozenset.union(conjunction, (term,))
         found = self._by_terms.get(key)
         if found is None:
-            found = _of_distinct(_sorted(key))
+            if len(key) > len(conjunction) and (
+                len(conjunction) <= 1 or self._by_terms.get(conjunction) is conjunction
+            ):
+                ordered = _in_order(conjunction.terms, term)  # a conjunction made here is in the paper's order
+            else:
+                ordered = _sorted(key)  # one made elsewhere may not be
+            found = _of_distinct(ordered)
             self._by_terms[found] = found  # a conjunction is its set of terms: it is its own key
             untrack(found)  # it and its terms' tuple hold interned terms only: in no cycle
             untrack(found.terms)
