@@ -636,40 +636,66 @@ static inline int flag_at(const Py_buffer *flags, Py_ssize_t number)
 /* The reward counts' length, in numbers. */
 static inline Py_ssize_t rewarded_size(const Table *table) { return table->rewarded.len / 8; }
 
-static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+/* The sums of the numbers where `flags` are non-zero, but for those `excluded`, and, unless `own` is
+   NULL, those of the numbers where `own` is non-zero, from one scan of the reward counts (only a
+   rewarded number adds anything, and none past their end is): four sums, or eight. */
+static PyObject *pool_sums(PyObject *flags_object, PyObject *excluded, PyObject *own_object, PyObject *const *counts)
 {
-    if (check_arguments("table_sums", args, nargs, 5, -1, 0, 0) < 0) {
-        return NULL;
-    }
-    Py_ssize_t left_out[8], excluded_size = excluded_numbers(args[1], left_out);
+    Py_ssize_t left_out[8], excluded_size = excluded_numbers(excluded, left_out);
     if (excluded_size < 0) {
         return NULL;
     }
-    Py_buffer flags;
-    if (PyObject_GetBuffer(args[0], &flags, PyBUF_SIMPLE) < 0) {
+    Py_buffer flags, own = {.buf = NULL, .len = 0};
+    if (PyObject_GetBuffer(flags_object, &flags, PyBUF_SIMPLE) < 0) {
         return NULL;
     }
-    Table table;
-    if (table_of(args + 2, &table) < 0) {
+    if (own_object != NULL && PyObject_GetBuffer(own_object, &own, PyBUF_SIMPLE) < 0) {
         PyBuffer_Release(&flags);
         return NULL;
     }
-    Sums sums = {0.0, 0.0, 0, 0};
-    /* Only a rewarded number adds anything, and none past the reward counts' end is: the scan
-       reads the reward counts first, the flags and exclusions only where one is non-zero. */
+    Table table;
+    if (table_of(counts, &table) < 0) {
+        PyBuffer_Release(&flags);
+        if (own_object != NULL) {
+            PyBuffer_Release(&own);
+        }
+        return NULL;
+    }
+    Sums first = {0.0, 0.0, 0, 0}, second = {0.0, 0.0, 0, 0};
     const int64_t *rewards = table.rewarded.buf;
     for (Py_ssize_t number = 0, end = rewarded_size(&table); number < end; number++) {
-        if (rewards[number] != 0 && flag_at(&flags, number) && !is_one_of(number, left_out, excluded_size) &&
-            add_rewarded(&sums, &table, number) < 0) {
+        if (rewards[number] == 0) {
+            continue;
+        }
+        if (flag_at(&flags, number) && !is_one_of(number, left_out, excluded_size) &&
+            add_rewarded(&first, &table, number) < 0) {
+            break;
+        }
+        if (flag_at(&own, number) && add_rewarded(&second, &table, number) < 0) {
             break;
         }
     }
     release(&table);
     PyBuffer_Release(&flags);
+    if (own_object != NULL) {
+        PyBuffer_Release(&own);
+    }
     if (PyErr_Occurred()) {
         return NULL;
     }
-    return Py_BuildValue("[dddd]", sums.rates, sums.squares, (double)sums.total, (double)sums.total_squares);
+    if (own_object == NULL) {
+        return Py_BuildValue("[dddd]", first.rates, first.squares, (double)first.total, (double)first.total_squares);
+    }
+    return Py_BuildValue("[dddddddd]", first.rates, first.squares, (double)first.total, (double)first.total_squares,
+                         second.rates, second.squares, (double)second.total, (double)second.total_squares);
+}
+
+static PyObject *table_sums(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("table_sums", args, nargs, 5, -1, 0, 0) < 0) {
+        return NULL;
+    }
+    return pool_sums(args[0], args[1], NULL, args + 2);
 }
 
 PyDoc_STRVAR(sums_by_pool_doc,
@@ -683,47 +709,7 @@ static PyObject *sums_by_pool(PyObject *module, PyObject *const *args, Py_ssize_
     if (check_arguments("sums_by_pool", args, nargs, 6, -1, 0, 0) < 0) {
         return NULL;
     }
-    Py_ssize_t left_out[8], excluded_size = excluded_numbers(args[1], left_out);
-    if (excluded_size < 0) {
-        return NULL;
-    }
-    Py_buffer one_term, own;
-    if (PyObject_GetBuffer(args[0], &one_term, PyBUF_SIMPLE) < 0) {
-        return NULL;
-    }
-    if (PyObject_GetBuffer(args[2], &own, PyBUF_SIMPLE) < 0) {
-        PyBuffer_Release(&one_term);
-        return NULL;
-    }
-    Table table;
-    if (table_of(args + 3, &table) < 0) {
-        PyBuffer_Release(&one_term);
-        PyBuffer_Release(&own);
-        return NULL;
-    }
-    Sums singles = {0.0, 0.0, 0, 0}, larger = {0.0, 0.0, 0, 0};
-    const int64_t *rewards = table.rewarded.buf;
-    for (Py_ssize_t number = 0, end = rewarded_size(&table); number < end; number++) {
-        if (rewards[number] == 0) {
-            continue;
-        }
-        if (flag_at(&one_term, number) && !is_one_of(number, left_out, excluded_size) &&
-            add_rewarded(&singles, &table, number) < 0) {
-            break;
-        }
-        if (flag_at(&own, number) && add_rewarded(&larger, &table, number) < 0) {
-            break;
-        }
-    }
-    release(&table);
-    PyBuffer_Release(&one_term);
-    PyBuffer_Release(&own);
-    if (PyErr_Occurred()) {
-        return NULL;
-    }
-    return Py_BuildValue("[dddddddd]", singles.rates, singles.squares, (double)singles.total,
-                         (double)singles.total_squares, larger.rates, larger.squares, (double)larger.total,
-                         (double)larger.total_squares);
+    return pool_sums(args[0], args[1], args[2], args + 3);
 }
 
 PyDoc_STRVAR(best_doc,
