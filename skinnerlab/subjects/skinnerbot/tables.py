@@ -1,17 +1,18 @@
 """The table passes of the learner's hot path (§2.3, §2.6), compiled where a C compiler was found.
 
 Counting each step's satisfied conjunctions, counting a reward in a reinforcer's table, a table's
-sums of reward rates and counts, its best entries and its candidates' merits are where the learner
-spends most of its time. The counts they read and write are integer arrays indexed by each
-conjunction's number in the registry (:mod:`.conjunctions`): the global satisfied counts, and each
-reinforcer's baseline and reward counts (:mod:`.reinforcer`), where a number past an array's end
-reads 0. ``pip install`` builds these passes in C (``_tables.c``) when the machine has a C
-compiler; each C function does the same operations in the same order as its Python twin here, so a
-run is bit for bit the same either way (docs/model.md, "Speed"). Without the compiled module, or
-with the environment variable ``SKINNERLAB_PURE_PYTHON=1`` set before skinnerlab is imported, the
-Python below runs. :data:`COMPILED` says which. The compiled module also lets the learner take
-the objects it keeps for good, and that can be in no reference cycle, out of the garbage
-collector's walks (:func:`untrack`).
+sums of reward rates and counts, its best entries, its candidates' merits and creation's top
+candidates are where the learner spends most of its time. The counts they read and write are
+integer arrays indexed by each conjunction's number in the registry (:mod:`.conjunctions`): the
+global satisfied counts, and each reinforcer's baseline and reward counts (:mod:`.reinforcer`),
+where a number past an array's end reads 0. ``pip install`` builds these passes in C
+(``_tables.c``) when the machine has a C compiler; each C function does the same operations in the
+same order as its Python twin here, so a run is bit for bit the same either way (docs/model.md,
+"Speed"). Without the compiled module, or with the environment variable
+``SKINNERLAB_PURE_PYTHON=1`` set before skinnerlab is imported, the Python below runs.
+:data:`COMPILED` says which. The compiled module also lets the learner take the objects it keeps
+for good, and that can be in no reference cycle, out of the garbage collector's walks
+(:func:`untrack`).
 """
 
 from __future__ import annotations
