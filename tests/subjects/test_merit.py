@@ -8,7 +8,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from skinnerlab.language import parse_conjunction, parse_predicate
+from skinnerlab.language.term import TemporalTag, Term
+from skinnerlab.records import PredictorRecord
 from skinnerlab.subjects.skinnerbot import demerit, merit
+from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
+from skinnerlab.subjects.skinnerbot.reinforcer import ReinforcerState
 
 #: r, n, M(r, n), D(r, n), to 4 decimals, worked out from §2.6's formulas.
 WORKED = [
@@ -141,3 +146,29 @@ def test_merit_and_demerit_bound_the_rate(pair: tuple[int, int]) -> None:
     assert 0.0 <= m <= d <= 1.0
     if n:
         assert m <= r / n <= d
+
+
+@given(
+    st.integers(min_value=0, max_value=5_000).flatmap(lambda n: st.tuples(st.integers(0, n), st.just(n))),
+    st.sampled_from(["created", "deleted", "snapshot"]),
+)
+def test_a_predictor_record_gives_merit_and_demerit_to_six_places(pair: tuple[int, int], event: str) -> None:
+    """The trace's record of a predictor: its counts, and its merit and demerit rounded to six places."""
+    r, n = pair
+    water = parse_predicate("RECEIVE(water)")
+    state = ReinforcerState(water, 0, "primary", 0, frozenset({Term(water, TemporalTag.NOW)}))
+    predictor = LivePredictor(7, state, parse_conjunction("HEAR(pump) & GOTO(dispenser)"), 0)
+    predictor.successes, predictor.applications = r, n
+    record = predictor.record(12, event, "why")  # type: ignore[arg-type]
+    assert record == PredictorRecord(
+        t=12,
+        event=event,  # type: ignore[arg-type]
+        id=7,
+        text="RECEIVE(water) ← HEAR(pump) & GOTO(dispenser)",
+        consequent="RECEIVE(water)",
+        applications=n,
+        successes=r,
+        merit=round(merit(r, n), 6),
+        demerit=round(demerit(r, n), 6),
+        reason="why",
+    )

@@ -49,9 +49,10 @@ def _sorted(terms: Iterable[Term]) -> tuple[Term, ...]:
 def _in_order(terms: tuple[Term, ...], term: Term) -> tuple[Term, ...]:
     """``terms``, in the paper's order (:func:`term_order`), with ``term``, not among them, put in
     its place: what sorting them all gives, since no two terms have the same place."""
-    place = term_order(term)
-    for at, each in enumerate(terms):
-        if term_order(each) > place:
+    place, order = term_order(term), _ORDER
+    for at in range(len(terms)):
+        each = terms[at]
+        if (order.get(each) or term_order(each)) > place:
             return (*terms[:at], term, *terms[at:])
     return (*terms, term)
 

@@ -80,8 +80,9 @@ class DeletionRules:
             for other in state.predictors:
                 if (
                     other is not predictor
-                    and other.conjunction.is_strict_subset_of(predictor.conjunction)
-                    and instrumental <= other.conjunction.term_set
+                    # a conjunction is the frozenset of its terms: the operators run at C speed
+                    and other.conjunction < predictor.conjunction
+                    and instrumental <= other.conjunction
                     and other.applications >= rules.subset_min_applications
                     and other.merit >= predictor.merit - rules.subset_merit_tolerance
                 ):

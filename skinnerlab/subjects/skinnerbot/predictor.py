@@ -3,6 +3,7 @@ the recent window the nonstationarity detector watches (§2.1.2, §2.6)."""
 
 from __future__ import annotations
 
+import functools
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Literal
@@ -51,19 +52,29 @@ class LivePredictor:
         return demerit(self.successes, self.applications)
 
     def record(self, t: int, event: Literal["created", "deleted", "snapshot"], reason: str = "") -> PredictorRecord:
-        """A trace record of this predictor now."""
+        """A trace record of this predictor now (validated: pydantic's validator, in Rust, makes a
+        record faster than its ``model_construct``, in Python)."""
         text = self._text
         if not text:
             text = self._text = str(Predictor(self.reinforcer.predicate, self.conjunction))
-        return PredictorRecord.model_construct(
+        successes, applications = self.successes, self.applications
+        rounded_merit, rounded_demerit = _rounded(successes, applications)
+        return PredictorRecord(
             t=t,
             event=event,
             id=self.id,
             text=text,
             consequent=str(self.reinforcer.predicate),
-            applications=self.applications,
-            successes=self.successes,
-            merit=round(self.merit, 6),
-            demerit=round(self.demerit, 6),
+            applications=applications,
+            successes=successes,
+            merit=rounded_merit,
+            demerit=rounded_demerit,
             reason=reason,
         )
+
+
+@functools.lru_cache(maxsize=4096)
+def _rounded(successes: int, applications: int) -> tuple[float, float]:
+    """Merit and demerit to six places, as records give them (``round`` to places is slow, and
+    most records are of the same few counts: every new predictor's are 0 of 0)."""
+    return round(merit(successes, applications), 6), round(demerit(successes, applications), 6)

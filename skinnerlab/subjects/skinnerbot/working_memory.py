@@ -56,6 +56,7 @@ class WorkingMemory:
         self._terms_named: dict[str, set[Term]] = {}  # the terms of every fact made, by predicate name
         self._ages: dict[Predicate, list[int]] | None = None  # rebuilt once per step
         self._remembered: frozenset[Predicate] | None = None  # its keys, for subset tests
+        self._oldest = 0  # the largest persistence of any fact made: no older step is remembered
 
     def _fact(self, predicate: Predicate) -> _Fact:
         """What working memory needs of a predicate, made once: its persistence and its terms."""
@@ -63,6 +64,7 @@ class WorkingMemory:
         if fact is None:
             keep = self.persistence.get(predicate.name, self.default_persistence)
             fact = self._facts[predicate] = _Fact(predicate, keep)
+            self._oldest = max(self._oldest, keep)
             named = self._terms_named.setdefault(fact.name, set())
             named.update((fact.now, fact.prev, fact.past, fact.fut))
         return fact
@@ -125,8 +127,9 @@ class WorkingMemory:
         ages = self._ages
         if ages is None:
             ages = self._ages = {}
-            for age, facts in enumerate(self._steps):
-                for fact in facts:
+            steps = self._steps
+            for age in range(min(len(steps), self._oldest + 1)):  # older steps hold nothing remembered
+                for fact in steps[age]:
                     if age <= fact.keep:
                         found = ages.get(fact.predicate)
                         if found is None:
@@ -180,7 +183,7 @@ class WorkingMemory:
                 if fact.keep >= 2:
                     add(fact.prev)
                     add(fact.past)
-            for age in range(3, len(steps)):
+            for age in range(3, min(len(steps), self._oldest + 1)):  # no fact is kept longer
                 for fact in steps[age]:
                     if age <= fact.keep:
                         add(fact.past)
