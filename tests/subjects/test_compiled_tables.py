@@ -305,6 +305,66 @@ def test_kept_conjunctions_are_left_out_of_the_collectors_walks_where_compiled()
     assert kept == set(TERMS[:3])
 
 
+@needs_compiled
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(term_indices, st.integers(0, 2**32 - 1), st.lists(st.integers(0, 2**32 - 1), max_size=70))))
+def test_indexing_a_conjunction_is_the_same_compiled(records: list[tuple[int, int, list[int]]]) -> None:
+    """A record appended to its key term's bucket: the same bytes in the same buckets, made in the
+    same order, compiled as in Python (up to 62 other terms on the C stack, more on the heap)."""
+    assert COMPILED is not None
+    python: dict[Term, bytearray] = {}
+    compiled: dict[Term, bytearray] = {}
+    for key, number, others in records:
+        tables.PYTHON["append_record"](python, TERMS[key], number, others)
+        COMPILED.append_record(compiled, TERMS[key], number, others)
+    assert list(compiled) == list(python)
+    assert compiled == python
+    for key, number, others in records[:1]:  # and count_satisfied reads each record back
+        words = array(tables.NUMBER, bytes(compiled[TERMS[key]]))
+        assert list(words[: 2 + len(others)]) == [number, len(others), *others]
+
+
+@needs_compiled
+def test_making_and_indexing_refuse_wrong_arguments() -> None:
+    assert COMPILED is not None
+    with pytest.raises(TypeError, match="subclass of frozenset"):
+        COMPILED.kept_conjunction(frozenset, (TERMS[0],))
+    with pytest.raises(TypeError, match="subclass of frozenset"):
+        COMPILED.kept_conjunction(tuple, (TERMS[0],))
+    with pytest.raises(TypeError, match="tuple"):
+        COMPILED.kept_conjunction(Conjunction, [TERMS[0]])
+    with pytest.raises(TypeError):
+        COMPILED.kept_conjunction(Conjunction)
+    with pytest.raises(TypeError, match="list"):
+        COMPILED.append_record({}, TERMS[0], 1, (2, 3))
+    with pytest.raises(TypeError, match="dict"):
+        COMPILED.append_record([], TERMS[0], 1, [2])
+    with pytest.raises(TypeError, match="bytearray"):
+        COMPILED.append_record({TERMS[0]: b""}, TERMS[0], 1, [2])
+    buckets = {TERMS[0]: bytearray(array(tables.NUMBER, [0, 0]).tobytes())}
+    for number, others in ((2**32, [1]), (1, [-1]), (-1, [])):
+        with pytest.raises(OverflowError):
+            COMPILED.append_record(buckets, TERMS[0], number, others)
+        with pytest.raises(OverflowError):
+            tables.PYTHON["append_record"](buckets, TERMS[0], number, others)
+    assert buckets == {TERMS[0]: bytearray(array(tables.NUMBER, [0, 0]).tobytes())}  # nothing half-written
+    with pytest.raises(TypeError):
+        COMPILED.append_record(buckets, TERMS[0], "1", [])
+
+
+def test_a_kept_conjunction_is_of_distinct_terms_in_their_order() -> None:
+    """``kept_conjunction`` makes what ``Conjunction.of_distinct`` makes, compiled or not."""
+    terms = (TERMS[3], TERMS[0], TERMS[5])
+    made = tables.kept_conjunction(Conjunction, terms)
+    assert type(made) is Conjunction
+    assert made == Conjunction.of_distinct(terms) == Conjunction(terms)
+    assert made.terms is terms and str(made) == str(Conjunction(terms))
+    assert hash(made) == hash(frozenset(terms))
+    with pytest.raises(AttributeError):
+        made.terms = ()  # type: ignore[misc]
+    assert gc.is_tracked(made) is (not tables.COMPILED)
+
+
 def test_counts_too_large_for_the_compiled_arithmetic_fall_back_to_python() -> None:
     c = Conjunction((TERMS[0],))
     numbers = {NULL: 0, c: 1}

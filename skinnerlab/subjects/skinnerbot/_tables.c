@@ -907,6 +907,133 @@ static PyObject *untrack(PyObject *module, PyObject *object)
     Py_RETURN_NONE;
 }
 
+/* The interned name of a conjunction's tuple of terms (set in PyInit__tables). */
+static PyObject *terms_name = NULL;
+
+PyDoc_STRVAR(kept_conjunction_doc,
+             "kept_conjunction(cls, terms) -> cls\n\n"
+             "The conjunction of `terms`, a tuple of distinct terms, in that order, as cls.of_distinct makes it "
+             "(cls: a subclass of frozenset with a `terms` slot), then untracked with its tuple: it is kept for good "
+             "and holds interned terms only (tables.kept_conjunction).");
+
+static PyObject *kept_conjunction(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (nargs != 2) {
+        PyErr_SetString(PyExc_TypeError, "kept_conjunction takes 2 arguments");
+        return NULL;
+    }
+    PyObject *cls = args[0], *terms = args[1];
+    if (!PyType_Check(cls) || (PyTypeObject *)cls == &PyFrozenSet_Type ||
+        !PyType_IsSubtype((PyTypeObject *)cls, &PyFrozenSet_Type)) {
+        PyErr_SetString(PyExc_TypeError, "kept_conjunction: cls must be a subclass of frozenset");
+        return NULL;
+    }
+    if (!PyTuple_CheckExact(terms)) {
+        PyErr_SetString(PyExc_TypeError, "kept_conjunction: terms must be a tuple");
+        return NULL;
+    }
+    /* frozenset.__new__(cls, terms), as of_distinct calls it */
+    PyObject *arguments = PyTuple_Pack(1, terms);
+    if (arguments == NULL) {
+        return NULL;
+    }
+    PyObject *made = PyFrozenSet_Type.tp_new((PyTypeObject *)cls, arguments, NULL);
+    Py_DECREF(arguments);
+    if (made == NULL) {
+        return NULL;
+    }
+    /* object.__setattr__(made, "terms", terms): past the class's own __setattr__, which refuses */
+    if (PyObject_GenericSetAttr(made, terms_name, terms) < 0) {
+        Py_DECREF(made);
+        return NULL;
+    }
+    if (PyObject_GC_IsTracked(made)) {
+        PyObject_GC_UnTrack(made);
+    }
+    if (PyObject_GC_IsTracked(terms)) {
+        PyObject_GC_UnTrack(terms);
+    }
+    return made;
+}
+
+/* buckets[key] += the `length` words (a new bytearray if there is none): None, or NULL and an error set. */
+static PyObject *append_words(PyObject *buckets, PyObject *key, const uint32_t *words, Py_ssize_t length)
+{
+    PyObject *bucket = PyDict_GetItemWithError(buckets, key); /* borrowed */
+    if (bucket == NULL) {
+        if (PyErr_Occurred()) {
+            return NULL;
+        }
+        PyObject *made = PyByteArray_FromStringAndSize((const char *)words, 4 * length);
+        if (made == NULL) {
+            return NULL;
+        }
+        int failed = PyDict_SetItem(buckets, key, made);
+        Py_DECREF(made);
+        if (failed < 0) {
+            return NULL;
+        }
+        Py_RETURN_NONE;
+    }
+    if (!PyByteArray_Check(bucket)) {
+        PyErr_SetString(PyExc_TypeError, "a bucket must be a bytearray of uint32 records");
+        return NULL;
+    }
+    Py_ssize_t end = PyByteArray_GET_SIZE(bucket);
+    if (PyByteArray_Resize(bucket, end + 4 * length) < 0) {
+        return NULL;
+    }
+    memcpy(PyByteArray_AS_STRING(bucket) + end, words, 4 * (size_t)length);
+    Py_RETURN_NONE;
+}
+
+PyDoc_STRVAR(append_record_doc,
+             "append_record(buckets, key, number, others) -> None\n\n"
+             "Append to buckets[key], a bytearray made if there is none, the uint32 record of conjunction `number` "
+             "indexed under `key`: its number, how many others it has, then `others`, a list of term numbers, "
+             "as count_satisfied reads them (tables.append_record).");
+
+static PyObject *append_record(PyObject *module, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_arguments("append_record", args, nargs, 4, 3, 0, 1) < 0) {
+        return NULL;
+    }
+    PyObject *buckets = args[0], *key = args[1], *others = args[3];
+    Py_ssize_t size = PyList_GET_SIZE(others), length = size + 2;
+    uint32_t on_stack[64];
+    uint32_t *words = length <= 64 ? on_stack : PyMem_Malloc(sizeof(uint32_t) * (size_t)length);
+    if (words == NULL) {
+        return PyErr_NoMemory();
+    }
+    PyObject *result = NULL;
+    words[1] = (uint32_t)size; /* checked below, as the number of others */
+    for (Py_ssize_t i = 0; i < length; i++) {
+        if (i == 1) {
+            if ((size_t)size > UINT32_MAX) {
+                PyErr_SetString(PyExc_OverflowError, "append_record: a number beyond uint32");
+                goto done;
+            }
+            continue;
+        }
+        PyObject *item = i == 0 ? args[2] : PyList_GET_ITEM(others, i - 2);
+        unsigned long value = PyLong_AsUnsignedLong(item);
+        if (value == (unsigned long)-1 && PyErr_Occurred()) {
+            goto done;
+        }
+        if (value > UINT32_MAX) {
+            PyErr_SetString(PyExc_OverflowError, "append_record: a number beyond uint32");
+            goto done;
+        }
+        words[i] = (uint32_t)value;
+    }
+    result = append_words(buckets, key, words, length);
+done:
+    if (words != on_stack) {
+        PyMem_Free(words);
+    }
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"count_satisfied", (PyCFunction)(void (*)(void))count_satisfied, METH_FASTCALL, count_satisfied_doc},
     {"count_rewarded", (PyCFunction)(void (*)(void))count_rewarded, METH_FASTCALL, count_rewarded_doc},
@@ -918,6 +1045,8 @@ static PyMethodDef methods[] = {
     {"merits", (PyCFunction)(void (*)(void))merits, METH_FASTCALL, merits_doc},
     {"top_candidates", (PyCFunction)(void (*)(void))top_candidates, METH_FASTCALL, top_candidates_doc},
     {"untrack", (PyCFunction)untrack, METH_O, untrack_doc},
+    {"kept_conjunction", (PyCFunction)(void (*)(void))kept_conjunction, METH_FASTCALL, kept_conjunction_doc},
+    {"append_record", (PyCFunction)(void (*)(void))append_record, METH_FASTCALL, append_record_doc},
     {NULL, NULL, 0, NULL},
 };
 
@@ -929,4 +1058,10 @@ static struct PyModuleDef module = {
     methods,
 };
 
-PyMODINIT_FUNC PyInit__tables(void) { return PyModule_Create(&module); }
+PyMODINIT_FUNC PyInit__tables(void)
+{
+    if (terms_name == NULL && (terms_name = PyUnicode_InternFromString("terms")) == NULL) {
+        return NULL;
+    }
+    return PyModule_Create(&module);
+}

@@ -16,7 +16,14 @@ from collections.abc import Iterable, Iterator, MutableMapping
 
 from skinnerlab.language.conjunction import Conjunction
 from skinnerlab.language.term import TemporalTag, Term
-from skinnerlab.subjects.skinnerbot.tables import COUNT, NUMBER, count_satisfied, flagged, untrack
+from skinnerlab.subjects.skinnerbot.tables import (
+    COUNT,
+    NUMBER,
+    append_record,
+    count_satisfied,
+    flagged,
+    kept_conjunction,
+)
 
 __all__ = ["NULL", "ConjunctionRegistry", "Counts", "reach", "term_order"]
 
@@ -55,9 +62,6 @@ def _in_order(terms: tuple[Term, ...], term: Term) -> tuple[Term, ...]:
         if (order.get(each) or term_order(each)) > place:
             return (*terms[:at], term, *terms[at:])
     return (*terms, term)
-
-
-_of_distinct = Conjunction.of_distinct  # looked up once: a join makes about one a step
 
 
 def reach(values: array[int] | bytearray, size: int) -> None:
@@ -192,10 +196,9 @@ class ConjunctionRegistry:
                 ordered = _in_order(conjunction.terms, term)  # a conjunction made here is in the paper's order
             else:
                 ordered = _sorted(key)  # one made elsewhere may not be
-            found = _of_distinct(ordered)
+            # untracked with its tuple where compiled: they hold interned terms only, in no cycle
+            found = kept_conjunction(Conjunction, ordered)
             self._by_terms[found] = found  # a conjunction is its set of terms: it is its own key
-            untrack(found)  # it and its terms' tuple hold interned terms only: in no cycle
-            untrack(found.terms)
         return found
 
     def extensions(self, conjunction: Conjunction, terms: Iterable[Term]) -> list[Conjunction]:
@@ -236,12 +239,7 @@ class ConjunctionRegistry:
         assert key is not None, "a kept conjunction has two or more terms"
         ids = self._term_ids
         others = [ids.setdefault(term, len(ids)) for term in conjunction.terms if term is not key]
-        record = array(NUMBER, [number, len(others), *others]).tobytes()
-        bucket = self._buckets.get(key)
-        if bucket is None:
-            self._buckets[key] = bytearray(record)
-        else:
-            bucket += record
+        append_record(self._buckets, key, number, others)
         self._size[key] = self._size.get(key, 0) + 1
         return True
 

@@ -32,10 +32,12 @@ __all__ = [
     "COMPILED",
     "COUNT",
     "NUMBER",
+    "append_record",
     "best",
     "count_rewarded",
     "count_satisfied",
     "flagged",
+    "kept_conjunction",
     "merits",
     "sums_by_pool",
     "table_numbers",
@@ -250,6 +252,25 @@ def untrack(kept: object) -> None:
     and the run is the same either way."""
 
 
+def kept_conjunction(cls: type[Conjunction], terms: tuple[Term, ...]) -> Conjunction:
+    """The conjunction of ``terms``, distinct terms, in that order (``cls.of_distinct``), made to be
+    kept for good: compiled, it and its tuple of terms are made untracked (:func:`untrack`) in
+    the same call, and without a call into Python (a join makes about one a step)."""
+    return cls.of_distinct(terms)
+
+
+def append_record(buckets: dict[Term, bytearray], key: Term, number: int, others: list[int]) -> None:
+    """Index conjunction ``number`` under ``key``: append to ``buckets[key]`` (made if there is none)
+    its record as :func:`count_satisfied` reads it, uint32s: the number, how many others, and
+    ``others``, the numbers of its other terms."""
+    record = array(NUMBER, [number, len(others), *others]).tobytes()
+    bucket = buckets.get(key)
+    if bucket is None:
+        buckets[key] = bytearray(record)
+    else:
+        bucket += record
+
+
 def _compiled() -> ModuleType | None:
     """The compiled module, unless it was not built or ``SKINNERLAB_PURE_PYTHON`` asks for the Python."""
     if os.environ.get("SKINNERLAB_PURE_PYTHON", "") not in ("", "0"):
@@ -288,6 +309,8 @@ PYTHON: dict[str, Callable[..., Any]] = {
     "best": best,
     "merits": merits,
     "top_candidates": top_candidates,
+    "kept_conjunction": kept_conjunction,
+    "append_record": append_record,
 }
 
 _module = _compiled()
@@ -306,3 +329,5 @@ if _module is not None:
     merits = _exact(_module.merits, merits)
     top_candidates = _module.top_candidates
     untrack = _module.untrack
+    kept_conjunction = _module.kept_conjunction
+    append_record = _module.append_record
