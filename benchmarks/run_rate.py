@@ -13,8 +13,8 @@ over seeds is reported, with the time of one whole run from the protocol file (l
 Targets: the engine ≥ 20,000 steps/s with the trace on (random subject); the learner ≥ 5,000
 steps/s on dmts.yaml, a whole run well under a second.
 
-``--versus KIND`` times the skinnerbot and KIND seed by seed in turn (trace off), so that a busy
-machine slows both alike, and prints their ratio (issue 14's goal: the skinnerbot at least 0.3× the
+``--versus KIND`` times the skinnerbot and KIND seed by seed, a run of each in turn (trace off), so
+that a busy machine slows both alike, and prints their ratio (issue 14's goal: the skinnerbot at least 0.3× the
 random subject). ``--long TRIALS`` runs seed 0 with the final stage's trials raised to TRIALS
 (``--set stages.delayed-match.trials=TRIALS``, 5000 is about 136,000 steps), the trace off, and
 prints the µs a step in windows of the run, and the ratio of its last 20,000 steps to steps
@@ -68,13 +68,17 @@ def whole_run(protocol: str, overrides: list[str], max_steps: int) -> tuple[floa
 
 
 def versus(protocol: str, overrides: list[str], other: str, seeds: int, repeat: int, max_steps: int) -> None:
-    """The skinnerbot's and ``other``'s steps/s, seed by seed in turn (trace off), and their ratio."""
+    """The skinnerbot's and ``other``'s steps/s, seed by seed, a run of each in turn (trace off), and their ratio."""
     bot = load_protocol(protocol, [*overrides, "subject={kind: skinnerbot}"])
     rival = load_protocol(protocol, [*overrides, f"subject={{kind: {other}}}"])
     ratios = []
     for seed in range(seeds):
-        ours = seconds_per_step_of(bot, seed, repeat, max_steps)
-        theirs = seconds_per_step_of(rival, seed, repeat, max_steps)
+        # one run of each in turn, the fastest of each kept: a shared machine's slow spells, which
+        # last a few seconds, then fall on both alike rather than on one subject's runs
+        ours = theirs = math.inf
+        for _ in range(repeat):
+            ours = min(ours, seconds_per_step_of(bot, seed, 1, max_steps))
+            theirs = min(theirs, seconds_per_step_of(rival, seed, 1, max_steps))
         ratios.append(theirs / ours)
         print(f"seed {seed}: skinnerbot {1 / ours:,.0f} steps/s, {other} {1 / theirs:,.0f} steps/s")
     print(f"skinnerbot / {other}: {statistics.median(ratios):.3f} (median of {seeds} seeds; goal >= 0.3 for random)")
