@@ -82,6 +82,11 @@ def main() -> None:
     if shutil.which("valgrind") is None:
         sys.exit("error: valgrind is not installed (Debian: apt install valgrind)")
     overrides = list(args.overrides) + ([] if args.subject == "protocol" else [f"subject={{kind: {args.subject}}}"])
+    # a first process, not measured, writes any bytecode caches a fresh install lacks (otherwise the
+    # first measured process compiles them and the difference is off by billions)
+    warm = [sys.executable, "-c", CHILD, args.protocol, "\n".join(overrides), str(args.seed), "on"]
+    if subprocess.run(warm, capture_output=True, text=True, check=False).returncode != 0:
+        sys.exit("error: the protocol's run failed (run it with `skinnerlab run` to see why)")
     # the trace's caches (schemas, the writer's imports) are warmed by a first run with it on, in every case
     one, steps = instructions(args.protocol, overrides, args.seed, ["on"])
     two, _ = instructions(args.protocol, overrides, args.seed, ["on", "off"])

@@ -12,6 +12,7 @@ learner fills them in (:mod:`.skinnerbot`).
 from __future__ import annotations
 
 import random
+from collections.abc import Collection
 from typing import Generic, TypeVar
 
 from mypy_extensions import mypyc_attr
@@ -50,7 +51,7 @@ P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePredictor | None]
 
 
-def _all_in(items: tuple[Predicate, ...], within: frozenset[Predicate]) -> bool:
+def _all_in(items: tuple[Predicate, ...], within: Collection[Predicate]) -> bool:
     """Whether each of ``items`` (a predictor's prerequisites, one or two) is in ``within``
     (a plain loop: compiled, all() over a generator would make a generator object each call)."""
     for item in items:  # noqa: SIM110
@@ -214,18 +215,21 @@ class Acting(Subject, Generic[P]):
                 return False
         return True
 
-    def _received(self, state: ReinforcerState, observation: Observation) -> bool:
-        """Whether the reinforcer arrived now: primary ones when delivered, stimuli at onset (or
-        while present, by choice), CAN goals while the action is available (docs/model.md R23)."""
-        predicate = state.predicate
-        if state.kind == "primary":
-            return predicate in observation.reinforcers
-        now = self.memory.at(0)
-        if predicate not in now:
-            return False
-        if state.kind == "can" or self._while_present:
-            return True
-        return predicate not in self.memory.at(1)
+    def _received(self, observation: Observation) -> list[ReinforcerState]:
+        """The reinforcers that arrived now, in the order they are known: primary ones when
+        delivered, stimuli at onset (or while present, by choice), CAN goals while the action is
+        available (docs/model.md R23)."""
+        memory, delivered, while_present = self.memory, observation.reinforcers, self._while_present
+        now, before = memory.at(0), memory.at(1)
+        received = []
+        for state in self.reinforcers.values():
+            predicate, kind = state.predicate, state.kind
+            if kind == "primary":
+                if predicate in delivered:
+                    received.append(state)
+            elif predicate in now and (kind == "can" or while_present or predicate not in before):
+                received.append(state)
+        return received
 
     def _count(self, t: int, observation: Observation) -> None:
         """Count the step that just ended: the conjunctions that held, the reinforcers that
@@ -233,7 +237,7 @@ class Acting(Subject, Generic[P]):
         terms = self.memory.retrospective_terms(PLACE, leave_out=CAN)
         registry = self.registry
         singles = registry.count(terms)
-        received = [s for s in self.reinforcers.values() if self._received(s, observation)]
+        received = self._received(observation)
         got = {state.predicate for state in received}
         if received:
             self._tabulate(received, singles)

@@ -13,7 +13,7 @@ marked ``[req by N]``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, KeysView
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -61,19 +61,20 @@ class Moment:
         self,
         now: frozenset[Predicate],
         ages: dict[Predicate, list[int]],
-        remembered: frozenset[Predicate],
+        remembered: KeysView[Predicate],
         here: str,
         available: frozenset[Predicate],
     ) -> None:
         self.now = now  # true at the present step
         self.ages = ages  # each remembered predicate's ages, youngest first
-        self.remembered = remembered  # every predicate with a retrievable age
+        self.remembered = remembered  # every predicate with a retrievable age: the keys of ``ages``
         self.here = here  # the subject's place
         self.available = available  # the actions it can take now
 
     @classmethod
     def of(cls, memory: WorkingMemory, here: str, available: frozenset[Predicate]) -> Moment:
-        return cls(memory.at(0), memory.index(), memory.remembered_now(), here, available)
+        ages = memory.index()
+        return cls(memory.at(0), ages, ages.keys(), here, available)  # a view of its keys, not a set made
 
 
 class Planner:

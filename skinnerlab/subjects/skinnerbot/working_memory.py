@@ -49,9 +49,10 @@ class WorkingMemory:
         # history[0] is the present step; each entry is the set of predicates true at that step.
         self.history: deque[frozenset[Predicate]] = deque(maxlen=self.depth)
         self.actions: deque[Predicate | None] = deque(maxlen=self.depth)
-        # each step's predicates again, as their facts, in the same order (the per-step loops read
-        # these instead of looking each predicate up)
-        self._steps: deque[tuple[_Fact, ...]] = deque(maxlen=self.depth)
+        # each step's predicates again, as their facts, in the same order, the present first (the
+        # per-step loops read these instead of looking each predicate up; a list, which compiled
+        # code indexes at C speed, where a deque's items are looked up generically)
+        self._steps: list[tuple[_Fact, ...]] = []
         self._facts: dict[Predicate, _Fact] = {}
         self._terms_named: dict[str, set[Term]] = {}  # the terms of every fact made, by predicate name
         self._ages: dict[Predicate, list[int]] | None = None  # rebuilt once per step
@@ -79,7 +80,10 @@ class WorkingMemory:
         """Start a new step with what is true now (sensory and internal predicates)."""
         present = frozenset(predicates)
         self.history.appendleft(present)
-        self._steps.appendleft(tuple([self._fact(predicate) for predicate in present]))
+        steps = self._steps
+        steps.insert(0, tuple([self._fact(predicate) for predicate in present]))
+        if len(steps) > self.depth:
+            steps.pop()
         self.actions.appendleft(None)
         self._ages = self._remembered = None
 
