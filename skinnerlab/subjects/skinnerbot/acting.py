@@ -118,6 +118,7 @@ class Acting(Subject, Generic[P]):
         self._t = 0
         self._can_goals: dict[Predicate, Predicate] = {}  # action → CAN(action)
         self._orders: dict[frozenset[Predicate], list[Predicate]] = {}  # available actions, sorted
+        self._available: dict[tuple[Predicate, ...], frozenset[Predicate]] = {}  # the same, as a set
         # each CAN goal's applicable predictors this step, planned once however many request it
         self._helper_plans: dict[Predicate, list[tuple[LivePredictor, Predicate, int]]] = {}
         for predicate in sorted(context.primary_reinforcers):
@@ -186,7 +187,9 @@ class Acting(Subject, Generic[P]):
         t = observation.t
         self._t = t
         memory = self.memory
-        available = frozenset(observation.available)
+        available = self._available.get(observation.available)
+        if available is None:  # made once for each tuple of actions the box offers
+            available = self._available[observation.available] = frozenset(observation.available)
         internal = [
             state.predicate
             for state in self.reinforcers.values()

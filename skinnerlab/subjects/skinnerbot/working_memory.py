@@ -21,6 +21,7 @@ __all__ = ["WorkingMemory"]
 
 
 _NOW, _PREV, _PAST, _FUT = TemporalTag.NOW, TemporalTag.PREV, TemporalTag.PAST, TemporalTag.FUT
+_NO_TERMS: set[Term] = set()  # the terms of a name no fact has (never changed)
 
 
 class _Fact:
@@ -178,23 +179,22 @@ class WorkingMemory:
         if len(steps) < 2:
             return set()
         found: set[Term] = set()
-        add = found.add
         for fact in steps[1]:
             if fact.keep >= 1:
-                add(fact.now)
+                found.add(fact.now)
         if len(steps) > 2:
             for fact in steps[2]:
                 if fact.keep >= 2:
-                    add(fact.prev)
-                    add(fact.past)
+                    found.add(fact.prev)
+                    found.add(fact.past)
             for age in range(3, min(len(steps), self._oldest + 1)):  # no fact is kept longer
                 for fact in steps[age]:
                     if age <= fact.keep:
-                        add(fact.past)
+                        found.add(fact.past)
         for fact in steps[0]:
             if fact.name == location:
-                add(fact.fut)
+                found.add(fact.fut)
         if not leave_out:
             return found
-        left_out: set[Term] | frozenset[Term] = self._terms_named.get(leave_out, frozenset())
+        left_out = self._terms_named.get(leave_out) or _NO_TERMS
         return {term for term in found if term not in left_out}
