@@ -13,7 +13,9 @@ use this to see whether a change does less work, and ``run_rate.py --versus`` fo
     python benchmarks/instructions.py --trace                  # and what the trace adds to a run
 
 Run it from each install's own Python to compare two commits (each ``pip install .`` in its own
-virtual environment). It needs valgrind (Debian's ``valgrind`` package), and takes a few minutes.
+virtual environment): the measured processes import that install's skinnerlab, never a source tree
+in the current folder, and the first line says which they ran and what of it is compiled. It needs
+valgrind (Debian's ``valgrind`` package), and takes a few minutes.
 """
 
 from __future__ import annotations
@@ -31,7 +33,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: The measured process: load the protocol, turn the collector off, then the runs it is told.
 CHILD = """
-import gc, sys, tempfile
+import sys
+sys.path = [entry for entry in sys.path if entry not in ("", ".")]  # the install, not a source tree in the cwd
+import gc, tempfile
 from pathlib import Path
 from skinnerlab.protocol import load_protocol
 from skinnerlab.run import run_protocol
@@ -43,13 +47,15 @@ with tempfile.TemporaryDirectory() as folder:
     out = Path(folder) / "run.mcap"
     for run in runs:
         result = run_protocol(loaded, seed=seed, trace=run == "on", out=out, force=True)
+from skinnerlab.subjects.skinnerbot import compiled_modules
+print(Path(sys.modules["skinnerlab"].__file__).parent, ", ".join(compiled_modules()) or "none", sep="\\t")
 print(result.steps)
 """
 
 
-def instructions(protocol: str, overrides: list[str], seed: int, runs: list[str]) -> tuple[int, int]:
+def instructions(protocol: str, overrides: list[str], seed: int, runs: list[str]) -> tuple[int, int, str]:
     """Instructions of a process that loads ``protocol`` and does ``runs`` ("off" or "on": the
-    trace), and the steps of its last run."""
+    trace), the steps of its last run, and the package it ran (its folder and compiled modules)."""
     with tempfile.TemporaryDirectory() as folder:
         command = [
             "valgrind",
@@ -68,7 +74,7 @@ def instructions(protocol: str, overrides: list[str], seed: int, runs: list[str]
     found = re.search(r"Collected : (\d+)", done.stderr)
     if done.returncode != 0 or found is None:
         sys.exit(f"error: the measured run failed:\n{done.stderr[-2000:]}")
-    return int(found.group(1)), int(done.stdout.split()[-1])
+    return int(found.group(1)), int(done.stdout.split()[-1]), done.stdout.splitlines()[-2]
 
 
 def main() -> None:
@@ -82,19 +88,16 @@ def main() -> None:
     if shutil.which("valgrind") is None:
         sys.exit("error: valgrind is not installed (Debian: apt install valgrind)")
     overrides = list(args.overrides) + ([] if args.subject == "protocol" else [f"subject={{kind: {args.subject}}}"])
-    # a first process, not measured, writes any bytecode caches a fresh install lacks (otherwise the
-    # first measured process compiles them and the difference is off by billions)
-    warm = [sys.executable, "-c", CHILD, args.protocol, "\n".join(overrides), str(args.seed), "on"]
-    if subprocess.run(warm, capture_output=True, text=True, check=False).returncode != 0:
-        sys.exit("error: the protocol's run failed (run it with `skinnerlab run` to see why)")
     # the trace's caches (schemas, the writer's imports) are warmed by a first run with it on, in every case
-    one, steps = instructions(args.protocol, overrides, args.seed, ["on"])
-    two, _ = instructions(args.protocol, overrides, args.seed, ["on", "off"])
+    one, steps, package = instructions(args.protocol, overrides, args.seed, ["on"])
+    two, _, _ = instructions(args.protocol, overrides, args.seed, ["on", "off"])
     run = two - one
+    folder, compiled = package.split("\t", 1)
+    print(f"skinnerlab at {folder}; compiled: {compiled}")
     print(f"{args.protocol} · {args.subject} · seed {args.seed} · trace off: {run / 1e6:,.1f} M instructions a run")
     print(f"{steps:,} steps: {run / steps / 1e3:,.1f} k instructions a step")
     if args.trace:
-        with_trace, _ = instructions(args.protocol, overrides, args.seed, ["on", "on"])
+        with_trace, _, _ = instructions(args.protocol, overrides, args.seed, ["on", "on"])
         extra = with_trace - two
         print(f"trace on: {extra / 1e6:,.1f} M more, +{extra / run:.1%} ({extra / steps / 1e3:,.1f} k a step)")
 

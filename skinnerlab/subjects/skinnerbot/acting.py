@@ -12,7 +12,6 @@ learner fills them in (:mod:`.skinnerbot`).
 from __future__ import annotations
 
 import random
-from collections.abc import Collection
 from typing import Generic, TypeVar
 
 from mypy_extensions import mypyc_attr
@@ -25,7 +24,7 @@ from skinnerlab.records import PredictorRecord, Record, ReinforcerRecord
 from skinnerlab.subjects.skinnerbot.conjunctions import ConjunctionRegistry
 from skinnerlab.subjects.skinnerbot.predictor import LivePredictor
 from skinnerlab.subjects.skinnerbot.reinforcer import Kind, ReinforcerState
-from skinnerlab.subjects.skinnerbot.selection import Moment, Planner
+from skinnerlab.subjects.skinnerbot.selection import Moment, Planner, all_in
 from skinnerlab.subjects.skinnerbot.working_memory import WorkingMemory
 from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
 
@@ -49,15 +48,6 @@ P = TypeVar("P", bound=SkinnerbotParameters | PredictorsParameters)
 #: look-ahead, -helper merit, id, action, predictor, requester). A plain tuple: one is made per
 #: applicable predictor per step.
 _Candidate = tuple[float, int, int, float, int, Predicate, LivePredictor, LivePredictor | None]
-
-
-def _all_in(items: tuple[Predicate, ...], within: Collection[Predicate]) -> bool:
-    """Whether each of ``items`` (a predictor's prerequisites, one or two) is in ``within``
-    (a plain loop: compiled, all() over a generator would make a generator object each call)."""
-    for item in items:  # noqa: SIM110
-        if item not in within:
-            return False
-    return True
 
 
 def _best_ranked(candidates: list[_Candidate]) -> list[_Candidate]:
@@ -336,7 +326,7 @@ class Acting(Subject, Generic[P]):
             for state in goals[level]:
                 for predictor in state.predictors:
                     needed, recalled = predictor.prerequisites
-                    if not (_all_in(needed, now) and _all_in(recalled, remembered)):
+                    if not (all_in(needed, now) and all_in(recalled, remembered)):
                         continue  # a stimulus it needs is absent: no plan can satisfy it
                     action, block, ahead = planner.plan_checked(predictor.conjunction, moment)
                     if action is not None:

@@ -69,22 +69,27 @@ class DeletionRules:
     ) -> Iterator[tuple[LivePredictor, LivePredictor]]:
         """Rule 3: each predictor among ``successful`` that a strict-subset predictor of the same
         reinforcer does as well as, with that predictor."""
-        rules = self.rules
+        rules = self.rules  # its thresholds read once: the loop below is over pairs of predictors
+        minimum, tolerance, keeps_instrumental = (
+            rules.subset_min_applications,
+            rules.subset_merit_tolerance,
+            rules.subset_keeps_instrumental,
+        )
         for predictor in list(successful):
             # Rule 3 needs confidence that the two are equivalent: enough trials of both (§2.6).
-            if not predictor.alive or predictor.applications < rules.subset_min_applications:
+            if not predictor.alive or predictor.applications < minimum:
                 continue
             # a rule without the action cannot stand in for one that says what to do (§2.3,
             # docs/model.md R22); the literal rule 3 of §2.6 asks nothing of the subset's terms
-            instrumental = self._instrumental(predictor.conjunction) if rules.subset_keeps_instrumental else frozenset()
+            instrumental = self._instrumental(predictor.conjunction) if keeps_instrumental else frozenset()
             for other in state.predictors:
                 if (
                     other is not predictor
                     # a conjunction is the frozenset of its terms: the operators run at C speed
                     and other.conjunction < predictor.conjunction
                     and instrumental <= other.conjunction
-                    and other.applications >= rules.subset_min_applications
-                    and other.merit >= predictor.merit - rules.subset_merit_tolerance
+                    and other.applications >= minimum
+                    and other.merit >= predictor.merit - tolerance
                 ):
                     yield predictor, other
                     break

@@ -13,7 +13,7 @@ marked ``[req by N]``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, KeysView
+from collections.abc import Collection, Iterable, KeysView
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -22,7 +22,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag
 from skinnerlab.subjects.skinnerbot.working_memory import WorkingMemory
 
-__all__ = ["Candidate", "Moment", "Planner", "Rule"]
+__all__ = ["Candidate", "Moment", "Planner", "Rule", "all_in"]
 
 _ACTION, _PLACE, _SENSE = 0, 1, 2
 _OFFSET = {TemporalTag.NOW: 0, TemporalTag.PREV: -1, TemporalTag.FUT: 1}
@@ -49,6 +49,16 @@ class Candidate(NamedTuple):
     level: int
     requested_by: Rule | None
     ahead: int
+
+
+def all_in(items: tuple[Predicate, ...], within: Collection[Predicate]) -> bool:
+    """Whether each of ``items`` (a predictor's prerequisites, one or two) is in ``within`` (a
+    plain loop over a tuple: compiled, all() over a generator would make a generator object each
+    call)."""
+    for item in items:  # noqa: SIM110
+        if item not in within:
+            return False
+    return True
 
 
 class Moment:
@@ -148,7 +158,7 @@ class Planner:
     def plan_at(self, conjunction: Conjunction, moment: Moment) -> tuple[Predicate | None, Predicate | None, int]:
         """:meth:`plan` at a moment gathered once for the step's predictors."""
         needed, recalled = self.prerequisites(conjunction)
-        if not needed <= moment.now or not recalled <= moment.remembered:
+        if not needed <= moment.now or not moment.remembered >= recalled:  # the view's own test, not reflected
             return None, None, 0
         return self.plan_checked(conjunction, moment)
 
