@@ -89,12 +89,17 @@ class _ChunkBuilder:
         """Append a message, noting its offset in the chunk under its channel. The record's bytes
         are packed here at once, as ``mcap.records.Message.write`` lays them out field by field
         (the trace's hot path: one a record)."""
-        if self.messages == 0:
+        # the first message's time starts the chunk's span; comparisons, not min() and max(), which
+        # cost a builtin call each (a message a record)
+        if self.messages == 0 or log_time < self.start_time:
             self.start_time = log_time
-        self.start_time = min(self.start_time, log_time)
-        self.end_time = max(self.end_time, log_time)
+        if log_time > self.end_time:
+            self.end_time = log_time
         records = self.records
-        self.indexes.setdefault(channel_id, []).extend((log_time, len(records)))
+        index = self.indexes.get(channel_id)
+        if index is None:
+            index = self.indexes[channel_id] = []
+        index += (log_time, len(records))
         self.messages += 1
         records += _MESSAGE_HEAD.pack(
             _MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence, log_time, publish_time
@@ -194,12 +199,14 @@ class SplitWriter:
         self._emit_record(channel)
         return channel.id
 
-    def add_message(self, *, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
-        """Append a message to its stream's chunk, finishing chunks that are full."""
-        if self._messages == 0:
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
+        """Append a message to its stream's chunk, finishing chunks that are full (by position or by
+        keyword, as ``mcap``'s writer takes them; the trace writer passes them by position, once a
+        record)."""
+        if self._messages == 0 or log_time < self._start_time:  # as _ChunkBuilder.add keeps its span
             self._start_time = log_time
-        self._start_time = min(self._start_time, log_time)
-        self._end_time = max(self._end_time, log_time)
+        if log_time > self._end_time:
+            self._end_time = log_time
         self._messages += 1
         self._counts[channel_id] += 1
         if channel_id in self._bulk_channels:

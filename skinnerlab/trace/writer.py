@@ -120,12 +120,9 @@ class TraceWriter:
             raise ValueError(f"records must come in nondecreasing t: {cls.__name__} at t={t} after t={self._last_t}")
         self._last_t = t
         ns = t * self._ns_per_step
+        # channel, log time, data, publish time, sequence: by position, a keyword call costs more
         self._writer.add_message(
-            channel_id=channel,
-            log_time=ns,
-            publish_time=ns,
-            data=record.__pydantic_serializer__.to_json(record),
-            sequence=self.count % SEQUENCE_MODULUS,
+            channel, ns, record.__pydantic_serializer__.to_json(record), ns, self.count % SEQUENCE_MODULUS
         )
         self.count += 1
 
