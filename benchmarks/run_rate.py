@@ -7,9 +7,10 @@
     python benchmarks/run_rate.py --versus random          # the learner beside the random subject, interleaved
     python benchmarks/run_rate.py --subject skinnerbot --long 5000   # µs a step along a long run (issue 14)
 
-The protocol is loaded once; each seed's whole run is timed ``--repeat`` times and its fastest time
-kept (the least disturbed by other work on a shared machine, as ``timeit`` does), and the median
-over seeds is reported, with the time of one whole run from the protocol file (loading included).
+The protocol is loaded once; each seed's whole run is timed ``--repeat`` times with the trace off
+and on in turn, and its fastest time of each kept (the least disturbed by other work on a shared
+machine, as ``timeit`` does); the median over seeds is reported, with what the trace adds (the
+median of each seed's ratio) and the time of one whole run from the protocol file (loading included).
 Targets: the engine ≥ 20,000 steps/s with the trace on (random subject); the learner ≥ 5,000
 steps/s on dmts.yaml, a whole run well under a second.
 
@@ -45,18 +46,22 @@ from skinnerlab.run import run_protocol
 from skinnerlab.subjects.skinnerbot import compiled_modules, tables
 
 
-def seconds_per_step(loaded: LoadedProtocol, trace: bool, seeds: int, repeat: int, max_steps: int) -> list[float]:
-    """For each seed, the fastest of ``repeat`` whole runs, in seconds per step."""
-    fastest = []
+def seconds_per_step(loaded: LoadedProtocol, seeds: int, repeat: int, max_steps: int) -> dict[bool, list[float]]:
+    """For each seed, the fastest of ``repeat`` whole runs with the trace off and with it on, in
+    seconds per step: a run of each in turn, so that a shared machine's slow spells (they last
+    seconds) fall on both alike and their ratio holds."""
+    fastest: dict[bool, list[float]] = {False: [], True: []}
     with tempfile.TemporaryDirectory() as folder:
         for seed in range(seeds):
-            best = math.inf
+            best = {False: math.inf, True: math.inf}
             for _ in range(repeat):
-                out = Path(folder) / f"run{seed}.mcap"
-                start = time.perf_counter()
-                result = run_protocol(loaded, seed=seed, trace=trace, out=out, force=True, max_steps=max_steps)
-                best = min(best, (time.perf_counter() - start) / result.steps)
-            fastest.append(best)
+                for trace in (False, True):
+                    out = Path(folder) / f"run{seed}.mcap"
+                    start = time.perf_counter()
+                    result = run_protocol(loaded, seed=seed, trace=trace, out=out, force=True, max_steps=max_steps)
+                    best[trace] = min(best[trace], (time.perf_counter() - start) / result.steps)
+            for trace in (False, True):
+                fastest[trace].append(best[trace])
     return fastest
 
 
@@ -197,13 +202,16 @@ def main() -> None:
     if args.subject != "protocol":
         overrides.insert(0, f"subject={{kind: {args.subject}}}")
     loaded = load_protocol(args.protocol, overrides)
+    fastest = seconds_per_step(loaded, args.seeds, args.repeat, args.max_steps)
     for trace in (False, True):
-        step = statistics.median(seconds_per_step(loaded, trace, args.seeds, args.repeat, args.max_steps))
+        step = statistics.median(fastest[trace])
         print(
             f"{args.protocol} · {args.subject} · trace {'on ' if trace else 'off'}: "
             f"{1 / step:,.0f} steps/s ({step * 1e6:.0f} µs a step; median of {args.seeds} seeds, "
             f"fastest of {args.repeat} runs each)"
         )
+    extra = statistics.median(on / off - 1 for on, off in zip(fastest[True], fastest[False], strict=True))
+    print(f"trace on costs +{extra:.1%} over trace off (median of seeds; issue 14's goal: at most 15%, skinnerbot)")
     seconds, steps = whole_run(args.protocol, overrides, args.max_steps)
     print(f"one whole run from the file (seed 0, loading included, trace off): {seconds:.2f} s for {steps:,} steps")
 
