@@ -57,9 +57,7 @@ def seconds_per_step(loaded: LoadedProtocol, seeds: int, repeat: int, max_steps:
             for _ in range(repeat):
                 for trace in (False, True):
                     out = Path(folder) / f"run{seed}.mcap"
-                    start = time.perf_counter()
-                    result = run_protocol(loaded, seed=seed, trace=trace, out=out, force=True, max_steps=max_steps)
-                    best[trace] = min(best[trace], (time.perf_counter() - start) / result.steps)
+                    best[trace] = min(best[trace], one_run(loaded, seed, max_steps, out if trace else None))
             for trace in (False, True):
                 fastest[trace].append(best[trace])
     return fastest
@@ -82,21 +80,18 @@ def versus(protocol: str, overrides: list[str], other: str, seeds: int, repeat: 
         # last a few seconds, then fall on both alike rather than on one subject's runs
         ours = theirs = math.inf
         for _ in range(repeat):
-            ours = min(ours, seconds_per_step_of(bot, seed, 1, max_steps))
-            theirs = min(theirs, seconds_per_step_of(rival, seed, 1, max_steps))
+            ours = min(ours, one_run(bot, seed, max_steps))
+            theirs = min(theirs, one_run(rival, seed, max_steps))
         ratios.append(theirs / ours)
         print(f"seed {seed}: skinnerbot {1 / ours:,.0f} steps/s, {other} {1 / theirs:,.0f} steps/s")
     print(f"skinnerbot / {other}: {statistics.median(ratios):.3f} (median of {seeds} seeds; goal >= 0.3 for random)")
 
 
-def seconds_per_step_of(loaded: LoadedProtocol, seed: int, repeat: int, max_steps: int) -> float:
-    """The fastest of ``repeat`` whole runs of one seed, trace off, in seconds per step."""
-    best = math.inf
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = run_protocol(loaded, seed=seed, trace=False, max_steps=max_steps)
-        best = min(best, (time.perf_counter() - start) / result.steps)
-    return best
+def one_run(loaded: LoadedProtocol, seed: int, max_steps: int, out: Path | None = None) -> float:
+    """Seconds a step of one whole run of ``seed``: the trace written to ``out``, or off."""
+    start = time.perf_counter()
+    result = run_protocol(loaded, seed=seed, trace=out is not None, out=out, force=True, max_steps=max_steps)
+    return (time.perf_counter() - start) / result.steps
 
 
 #: The learner's main parts, as (module, owner, attribute): the function a part's time is spent in.
