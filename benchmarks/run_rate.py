@@ -10,7 +10,9 @@
 The protocol is loaded once; each seed's whole run is timed ``--repeat`` times with the trace off
 and on in turn, and its fastest time of each kept (the least disturbed by other work on a shared
 machine, as ``timeit`` does); the median over seeds is reported, with what the trace adds (the
-median of each seed's ratio) and the time of one whole run from the protocol file (loading included).
+median over every pair of runs, one with the trace and one without back to back, of their ratio:
+the fastest times of the two can come from different spells of a shared machine) and the time of
+one whole run from the protocol file (loading included).
 Targets: the engine ≥ 20,000 steps/s with the trace on (random subject); the learner ≥ 5,000
 steps/s on dmts.yaml, a whole run well under a second.
 
@@ -46,21 +48,27 @@ from skinnerlab.run import run_protocol
 from skinnerlab.subjects.skinnerbot import compiled_modules, tables
 
 
-def seconds_per_step(loaded: LoadedProtocol, seeds: int, repeat: int, max_steps: int) -> dict[bool, list[float]]:
+def seconds_per_step(
+    loaded: LoadedProtocol, seeds: int, repeat: int, max_steps: int
+) -> tuple[dict[bool, list[float]], list[float]]:
     """For each seed, the fastest of ``repeat`` whole runs with the trace off and with it on, in
-    seconds per step: a run of each in turn, so that a shared machine's slow spells (they last
-    seconds) fall on both alike and their ratio holds."""
+    seconds per step; and each pair's ratio, on over off. A pair is a run of each back to back, in
+    turns (off then on, then on then off), so that a shared machine's slow spells (they last
+    seconds, and can slow a run by half) and its drift fall on both runs of a pair alike."""
     fastest: dict[bool, list[float]] = {False: [], True: []}
+    ratios: list[float] = []
     with tempfile.TemporaryDirectory() as folder:
         for seed in range(seeds):
             best = {False: math.inf, True: math.inf}
-            for _ in range(repeat):
-                for trace in (False, True):
-                    out = Path(folder) / f"run{seed}.mcap"
-                    best[trace] = min(best[trace], one_run(loaded, seed, max_steps, out if trace else None))
+            for turn in range(repeat):
+                pair = {}
+                for trace in (False, True) if turn % 2 == 0 else (True, False):
+                    pair[trace] = one_run(loaded, seed, max_steps, Path(folder) if trace else None)
+                    best[trace] = min(best[trace], pair[trace])
+                ratios.append(pair[True] / pair[False])
             for trace in (False, True):
                 fastest[trace].append(best[trace])
-    return fastest
+    return fastest, ratios
 
 
 def whole_run(protocol: str, overrides: list[str], max_steps: int) -> tuple[float, int]:
@@ -87,11 +95,18 @@ def versus(protocol: str, overrides: list[str], other: str, seeds: int, repeat: 
     print(f"skinnerbot / {other}: {statistics.median(ratios):.3f} (median of {seeds} seeds; goal >= 0.3 for random)")
 
 
-def one_run(loaded: LoadedProtocol, seed: int, max_steps: int, out: Path | None = None) -> float:
-    """Seconds a step of one whole run of ``seed``: the trace written to ``out``, or off."""
+def one_run(loaded: LoadedProtocol, seed: int, max_steps: int, folder: Path | None = None) -> float:
+    """Seconds a step of one whole run of ``seed``: the trace written to a new file in ``folder``
+    (as a batch writes each run's), removed after the timing, or off. Written over the last run's
+    file instead, the time would include the file system's removal of that file (about a
+    millisecond here), a cost of the benchmark's repeats, not of the trace."""
+    out = folder / "run.mcap" if folder is not None else None
     start = time.perf_counter()
-    result = run_protocol(loaded, seed=seed, trace=out is not None, out=out, force=True, max_steps=max_steps)
-    return (time.perf_counter() - start) / result.steps
+    result = run_protocol(loaded, seed=seed, trace=out is not None, out=out, max_steps=max_steps)
+    seconds = time.perf_counter() - start
+    if out is not None:
+        out.unlink()
+    return seconds / result.steps
 
 
 #: The learner's main parts, as (module, owner, attribute): the function a part's time is spent in.
@@ -197,7 +212,7 @@ def main() -> None:
     if args.subject != "protocol":
         overrides.insert(0, f"subject={{kind: {args.subject}}}")
     loaded = load_protocol(args.protocol, overrides)
-    fastest = seconds_per_step(loaded, args.seeds, args.repeat, args.max_steps)
+    fastest, ratios = seconds_per_step(loaded, args.seeds, args.repeat, args.max_steps)
     for trace in (False, True):
         step = statistics.median(fastest[trace])
         print(
@@ -205,8 +220,11 @@ def main() -> None:
             f"{1 / step:,.0f} steps/s ({step * 1e6:.0f} µs a step; median of {args.seeds} seeds, "
             f"fastest of {args.repeat} runs each)"
         )
-    extra = statistics.median(on / off - 1 for on, off in zip(fastest[True], fastest[False], strict=True))
-    print(f"trace on costs +{extra:.1%} over trace off (median of seeds; issue 14's goal: at most 15%, skinnerbot)")
+    extra = statistics.median(ratios) - 1
+    print(
+        f"trace on costs +{extra:.1%} over trace off (median of {len(ratios)} pairs of runs, one of each back to back;"
+        " issue 14's goal: at most 15%, skinnerbot)"
+    )
     seconds, steps = whole_run(args.protocol, overrides, args.max_steps)
     print(f"one whole run from the file (seed 0, loading included, trace off): {seconds:.2f} s for {steps:,} steps")
 
