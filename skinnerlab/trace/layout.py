@@ -17,6 +17,7 @@ killed run loses the same stretch of steps and events: those of the two chunks b
 from __future__ import annotations
 
 import struct
+import threading
 import zlib
 from collections import defaultdict
 from collections.abc import Collection
@@ -67,6 +68,20 @@ _MESSAGE = int(Opcode.MESSAGE)  # a plain int: an enum member costs a descriptor
 _MESSAGE_INDEX = int(Opcode.MESSAGE_INDEX)
 
 
+_COMPRESSORS = threading.local()
+
+
+def _compressor() -> zstandard.ZstdCompressor:
+    """This thread's zstd compressor (level 3, as ``zstandard.compress``: the same bytes), kept from
+    chunk to chunk and trace to trace. ``zstandard.compress`` makes a new one each call, which took
+    as long as compressing the chunk, and a new one's tables (about a megabyte) are fresh memory,
+    some 250 page faults a trace. One a thread, since a compressor compresses one thing at a time."""
+    compressor: zstandard.ZstdCompressor | None = getattr(_COMPRESSORS, "zstd", None)
+    if compressor is None:
+        compressor = _COMPRESSORS.zstd = zstandard.ZstdCompressor(level=3)
+    return compressor
+
+
 def _message_index(channel_id: int, entries: list[int]) -> bytes:
     """A message index record (MCAP spec, "Message Index") from its entries laid flat, each
     message's log time then its offset in the chunk, as ``mcap.records.MessageIndex.write``
@@ -76,40 +91,47 @@ def _message_index(channel_id: int, entries: list[int]) -> bytes:
 
 
 class _ChunkBuilder:
-    """The messages of one chunk in progress, with their per-channel message indexes."""
+    """The messages of one chunk in progress, with their per-channel message indexes.
 
-    def __init__(self) -> None:
-        self.records = bytearray()
+    Its messages are packed into one buffer kept from chunk to chunk (``records``, of which the
+    first ``size`` bytes are this chunk's): a buffer grown anew for each chunk was fresh memory
+    again and again, a page fault for each 4 KiB (a few µs each in a virtual machine).
+    :meth:`SplitWriter.add_message` packs into it in place (the trace's hot path, one message a
+    record: a method call here would cost a frame each); a finished chunk's figures go into the
+    file's statistics when it is written, not message by message.
+    """
+
+    __slots__ = ("end_time", "indexes", "records", "size", "start_time")
+
+    def __init__(self, first_size: int) -> None:
+        self.records = bytearray(first_size)
+        self.reset()
+
+    def reset(self) -> None:
+        """Empty, for the next chunk (the buffer is kept)."""
+        self.size = 0  # bytes of messages: none but for an empty chunk
         self.indexes: dict[int, list[int]] = {}  # per channel: each message's log time and offset, flat
-        self.start_time = 0
+        self.start_time = _NO_TIME  # so that the first message's time is less
         self.end_time = 0
-        self.messages = 0
 
-    def add(self, channel_id: int, log_time: int, publish_time: int, sequence: int, data: bytes) -> None:
-        """Append a message, noting its offset in the chunk under its channel. The record's bytes
-        are packed here at once, as ``mcap.records.Message.write`` lays them out field by field
-        (the trace's hot path: one a record)."""
-        # the first message's time starts the chunk's span; comparisons, not min() and max(), which
-        # cost a builtin call each (a message a record)
-        if self.messages == 0 or log_time < self.start_time:
-            self.start_time = log_time
-        if log_time > self.end_time:
-            self.end_time = log_time
+    def room(self, end: int) -> bytearray:
+        """The buffer, grown (to twice its size, at least) so that it holds ``end`` bytes."""
         records = self.records
-        index = self.indexes.get(channel_id)
-        if index is None:
-            index = self.indexes[channel_id] = []
-        index += (log_time, len(records))
-        self.messages += 1
-        records += _MESSAGE_HEAD.pack(
-            _MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence, log_time, publish_time
-        )
-        records += data
+        records.extend(bytes(max(end - len(records), len(records))))
+        return records
 
-    @property
-    def size(self) -> int:
-        """Uncompressed bytes so far."""
-        return len(self.records)
+
+_NO_TIME = 2**64
+"""An empty chunk's start time: later than any message's (a log time is 64 bits)."""
+
+_HEAD = _MESSAGE_HEAD.size
+_pack_head = _MESSAGE_HEAD.pack_into
+
+_ROOM = 64 * 1024
+"""The room left for a message past the chunk size in the step stream's buffer, made that size at
+once (steps fill every chunk); the event stream's buffer starts at this size, and doubles as
+needed (its chunks are mostly finished with the steps', far from full). Either grows for a
+message that does not fit."""
 
 
 class SplitWriter:
@@ -129,14 +151,14 @@ class SplitWriter:
         self._schemas: list[Schema] = []
         self._channels: list[Channel] = []
         self._bulk_channels: set[int] = set()
-        self._bulk = _ChunkBuilder()
-        self._events = _ChunkBuilder()
+        self._bulk = _ChunkBuilder(min(chunk_size, 16 * 1024 * 1024) + _ROOM)
+        self._events = _ChunkBuilder(_ROOM)
         self._chunk_indexes: list[ChunkIndex] = []
         self._attachment_indexes: list[AttachmentIndex] = []
         self._metadata_indexes: list[MetadataIndex] = []
         self._counts: defaultdict[int, int] = defaultdict(int)
         self._messages = 0
-        self._start_time = 0
+        self._start_time = _NO_TIME  # the file's span, widened by each chunk written
         self._end_time = 0
         self._chunks = 0
 
@@ -202,22 +224,34 @@ class SplitWriter:
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
         """Append a message to its stream's chunk, finishing chunks that are full (by position or by
         keyword, as ``mcap``'s writer takes them; the trace writer passes them by position, once a
-        record)."""
-        if self._messages == 0 or log_time < self._start_time:  # as _ChunkBuilder.add keeps its span
-            self._start_time = log_time
-        if log_time > self._end_time:
-            self._end_time = log_time
-        self._messages += 1
-        self._counts[channel_id] += 1
-        if channel_id in self._bulk_channels:
-            self._bulk.add(channel_id, log_time, publish_time, sequence, data)
-            if self._bulk.size > self._chunk_size:
+        record). The record's bytes are packed here at once, as ``mcap.records.Message.write`` lays
+        them out field by field, and its offset noted in its channel's index."""
+        bulk = channel_id in self._bulk_channels
+        chunk = self._bulk if bulk else self._events
+        # the chunk's span: comparisons, not min() and max(), which cost a builtin call each
+        if log_time < chunk.start_time:
+            chunk.start_time = log_time
+        if log_time > chunk.end_time:
+            chunk.end_time = log_time
+        start = chunk.size
+        index = chunk.indexes.get(channel_id)
+        if index is None:
+            index = chunk.indexes[channel_id] = []
+        index += (log_time, start)
+        length = len(data)
+        head = start + _HEAD
+        end = chunk.size = head + length
+        records = chunk.records
+        if end > len(records):
+            records = chunk.room(end)
+        _pack_head(records, start, _MESSAGE, _MESSAGE_FIELDS + length, channel_id, sequence, log_time, publish_time)
+        records[head:end] = data
+        if end > self._chunk_size:
+            if bulk:
                 self._finish_chunks()
-        else:
-            self._events.add(channel_id, log_time, publish_time, sequence, data)
-            if self._events.size > self._chunk_size:
+            else:
                 self._finish_chunk(self._events)
-                self._events = _ChunkBuilder()
+                self._events.reset()
 
     def flush(self) -> None:
         """Finish the chunks being built now (as ``mcap.writer.Writer.flush`` does), so they reach the file."""
@@ -227,20 +261,30 @@ class SplitWriter:
         """Finish the event chunk, then the step chunk (either may be empty)."""
         self._finish_chunk(self._events)
         self._finish_chunk(self._bulk)
-        self._events = _ChunkBuilder()
-        self._bulk = _ChunkBuilder()
+        self._events.reset()
+        self._bulk.reset()
 
     def _finish_chunk(self, builder: _ChunkBuilder) -> None:
         """Compress and write a chunk and its message indexes in one write; index it."""
-        if builder.messages == 0:
+        if builder.size == 0:
             return
-        raw = bytes(builder.records)
-        compressed = zstandard.compress(raw)
+        if builder.start_time < self._start_time:
+            self._start_time = builder.start_time
+        if builder.end_time > self._end_time:
+            self._end_time = builder.end_time
+        for channel_id, entries in builder.indexes.items():
+            messages = len(entries) // 2  # a log time and an offset each
+            self._counts[channel_id] += messages
+            self._messages += messages
+        size = builder.size
+        with memoryview(builder.records)[:size] as raw:  # released at once: the buffer may grow later
+            compressed = _compressor().compress(raw)
+            crc = zlib.crc32(raw)
         chunk = Chunk(
             message_start_time=builder.start_time,
             message_end_time=builder.end_time,
-            uncompressed_size=len(raw),
-            uncompressed_crc=zlib.crc32(raw),
+            uncompressed_size=size,
+            uncompressed_crc=crc,
             compression="zstd",
             data=compressed,
         )
@@ -264,7 +308,7 @@ class SplitWriter:
                 message_index_length=self._out.tell() - start - chunk_length,
                 compression="zstd",
                 compressed_size=len(compressed),
-                uncompressed_size=len(raw),
+                uncompressed_size=size,
             )
         )
 
@@ -292,7 +336,7 @@ class SplitWriter:
             attachment_count=len(self._attachment_indexes),
             metadata_count=len(self._metadata_indexes),
             chunk_count=self._chunks,
-            message_start_time=self._start_time,
+            message_start_time=self._start_time if self._messages else 0,
             message_end_time=self._end_time,
             channel_message_counts=dict(sorted(self._counts.items())),
         )
