@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import functools
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import IO, cast
@@ -20,6 +20,7 @@ from mcap.well_known import MessageEncoding, SchemaEncoding
 
 from skinnerlab.errors import TraceError
 from skinnerlab.records import RECORD_TYPES, Record, StepRecord, TrainerRecord
+from skinnerlab.trace.encoding import encoder
 from skinnerlab.trace.layout import SEQUENCE_MODULUS, SplitWriter
 
 __all__ = ["NS_PER_STEP", "ON_FIRST_USE", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
@@ -93,7 +94,7 @@ class TraceWriter:
                 self._writer.add_metadata(name, {key: values[key] for key in sorted(values)})
             for name, media_type, data in attachments:
                 self._writer.add_attachment(create_time=0, log_time=0, name=name, media_type=media_type, data=data)
-            self._channels: dict[type[Record], int] = {}
+            self._channels: dict[type[Record], tuple[int, Callable[[Record], bytes]]] = {}
             for cls in RECORD_TYPES:
                 if cls not in ON_FIRST_USE:
                     self._register(cls)
@@ -105,36 +106,44 @@ class TraceWriter:
 
     def write(self, record: Record) -> None:
         """Append one record at log time ``record.t`` steps (of ``ns_per_step``); ``t`` must not go backwards."""
-        if self._closed:
-            raise ValueError(f"{self.path}: the trace is closed")
-        cls = type(record)
-        channel = self._channels.get(cls)
-        if channel is None:
-            if cls not in ON_FIRST_USE:
-                raise TypeError(f"not a record type of the trace: {cls.__name__}")
-            channel = self._register(cls)
+        known = self._channels.get(type(record))  # none once closed: close() empties it
+        channel, encode = self._first_of_its_type(record) if known is None else known
         t = record.t
-        if t < 0:
-            raise ValueError(f"a record's t cannot be negative: {cls.__name__} at t={t}")
-        if t < self._last_t:
-            raise ValueError(f"records must come in nondecreasing t: {cls.__name__} at t={t} after t={self._last_t}")
+        if t < self._last_t:  # and so a negative t, since the first record's bound is 0
+            raise self._backwards(record)
         self._last_t = t
         ns = t * self._ns_per_step
         # channel, log time, data, publish time, sequence: by position, a keyword call costs more
-        self._writer.add_message(
-            channel, ns, record.__pydantic_serializer__.to_json(record), ns, self.count % SEQUENCE_MODULUS
-        )
+        self._writer.add_message(channel, ns, encode(record), ns, self.count % SEQUENCE_MODULUS)
         self.count += 1
 
-    def _register(self, cls: type[Record]) -> int:
-        """Register the schema and channel of a record type; its channel id."""
+    def _first_of_its_type(self, record: Record) -> tuple[int, Callable[[Record], bytes]]:
+        """The channel and encoder of a record type written on first use (:data:`ON_FIRST_USE`),
+        registered now; an error for a closed trace or a type that is not a record of the trace."""
+        if self._closed:
+            raise ValueError(f"{self.path}: the trace is closed")
+        cls = type(record)
+        if cls not in ON_FIRST_USE:
+            raise TypeError(f"not a record type of the trace: {cls.__name__}")
+        return self._register(cls)
+
+    def _backwards(self, record: Record) -> ValueError:
+        """The error for a record whose ``t`` is negative or before the last record's."""
+        name, t = type(record).__name__, record.t
+        if t < 0:
+            return ValueError(f"a record's t cannot be negative: {name} at t={t}")
+        return ValueError(f"records must come in nondecreasing t: {name} at t={t} after t={self._last_t}")
+
+    def _register(self, cls: type[Record]) -> tuple[int, Callable[[Record], bytes]]:
+        """Register the schema and channel of a record type; its channel id and its encoder."""
         schema_id = self._writer.register_schema(
             name=SCHEMA_PREFIX + cls.__name__, encoding=SchemaEncoding.JSONSchema, data=schema_bytes(cls)
         )
-        channel = self._channels[cls] = self._writer.register_channel(
+        channel = self._writer.register_channel(
             topic=cls.topic, message_encoding=MessageEncoding.JSON, schema_id=schema_id
         )
-        return channel
+        known = self._channels[cls] = (channel, encoder(cls))
+        return known
 
     def write_all(self, records: Sequence[Record]) -> None:
         """Append several records in order."""
@@ -146,6 +155,7 @@ class TraceWriter:
         if self._closed:
             return
         self._closed = True
+        self._channels = {}  # write() then finds no channel, and says the trace is closed
         try:
             self._writer.finish()
         finally:

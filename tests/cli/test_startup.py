@@ -20,6 +20,7 @@ HEAVY = (
     "yaml",
     "numpy",
     "zstandard",
+    "orjson",
     "skinnerlab.protocol",
     "skinnerlab.engine",
     "skinnerlab.batch",

@@ -164,6 +164,8 @@ def test_records_must_come_in_nondecreasing_t(tmp_path: Path) -> None:
         writer.write(TrialRecord(t=5, stage="dmts", trial=1, index=1, start=0, outcome="correct"))  # equal t is fine
         with pytest.raises(ValueError, match="nondecreasing t"):
             writer.write(step(4))
+        with pytest.raises(ValueError, match="cannot be negative"):
+            writer.write(step(-1))
         with pytest.raises(TypeError, match="not a record type"):
             writer.write(Record(t=6))
     assert [r.t for r in iter_records(path)] == [5, 5]
