@@ -9,7 +9,7 @@ went. Times are simulated steps; ``t`` is the step number, counted from 0.
 from __future__ import annotations
 
 import typing
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal, Self, cast
 
 from pydantic import BaseModel, ConfigDict, Field
 from typing_extensions import TypedDict  # pydantic wants this one, not typing's, before Python 3.12
@@ -68,6 +68,38 @@ class Record(BaseModel):
     topic: ClassVar[str]
 
     t: int = Field(description="The step this record belongs to.")
+
+    @classmethod
+    def unchecked(cls, values: dict[str, Any]) -> Self:
+        """A record holding ``values`` as they are, unvalidated: what ``model_construct(**values)``
+        makes, in a third of its time (no Python loop over the fields), for the engine's hot
+        path (a step record a step). ``values`` is kept as the record's ``__dict__``: it must name
+        every field, in the order the type declares them; otherwise this is ``model_construct``."""
+        if tuple(values) != _plain_fields(cls):
+            return cast("Self", cls.model_construct(**values))  # the pydantic plugin types it as Record
+        record = object.__new__(cls)  # as model_construct: BaseModel has no __new__ of its own
+        _set(record, "__dict__", values)
+        _set(record, "__pydantic_fields_set__", set(values))
+        _set(record, "__pydantic_extra__", None)
+        _set(record, "__pydantic_private__", None)
+        return record
+
+
+_set = object.__setattr__
+_FIELDS: dict[type[Record], tuple[str, ...] | None] = {}
+
+
+def _plain_fields(cls: type[Record]) -> tuple[str, ...] | None:
+    """A record type's field names in order, if ``model_construct`` makes its records with nothing
+    more than they hold (no extra values kept, private attributes or post-init hook); else None."""
+    try:
+        return _FIELDS[cls]
+    except KeyError:
+        plain = not (
+            cls.__private_attributes__ or cls.__pydantic_post_init__ or cls.model_config.get("extra") == "allow"
+        )
+        names = _FIELDS[cls] = tuple(cls.model_fields) if plain else None
+        return names
 
 
 class StepRecord(Record):

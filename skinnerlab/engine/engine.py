@@ -218,20 +218,22 @@ class Engine:
         situation = box.situation
         situation.action = action
         self._recorded = t  # set first: a Ctrl-C during the write must not close the run before t
-        record = StepRecord.model_construct(
-            t=t,
-            stage=trainer.stage_name,
-            trial=trainer.upcoming_trial,
-            phase=trainer.phase_name,
-            internal=[str(p) for p in decision.internal],
-            percepts=[str(p) for p in glimpse.percepts],
-            available=[str(p) for p in available],
-            action=None if action is None else str(action),
-            predictor=decision.predictor,
-            requested_by=decision.requested_by,
-            chosen=decision.chosen or _implied(decision, external),
-            devices=box.devices,
-            received=[str(p) for p in glimpse.received],
+        record = StepRecord.unchecked(  # every field, in order: its __dict__ as it stands
+            {
+                "t": t,
+                "stage": trainer.stage_name,
+                "trial": trainer.upcoming_trial,
+                "phase": trainer.phase_name,
+                "internal": [str(p) for p in decision.internal],
+                "percepts": [str(p) for p in glimpse.percepts],
+                "available": [str(p) for p in available],
+                "action": None if action is None else str(action),
+                "predictor": decision.predictor,
+                "requested_by": decision.requested_by,
+                "chosen": decision.chosen or _implied(decision, external),
+                "devices": box.devices,
+                "received": [str(p) for p in glimpse.received],
+            }
         )
         write(record)
         for event in subject.events():
