@@ -20,6 +20,7 @@ from skinnerlab.box.simulator import BoxSimulator, Glimpse
 from skinnerlab.engine.sink import RecordSink
 from skinnerlab.engine.trainer import Trainer
 from skinnerlab.errors import SubjectError, did_you_mean
+from skinnerlab.language.predicate import Predicate
 from skinnerlab.protocol.model import Box, Protocol
 from skinnerlab.records import Chosen, Record, RunEnd, RunRecord, StageEnd, StageRecord, StepRecord
 from skinnerlab.subjects import Decision, Observation, Subject, SubjectContext, create_subject
@@ -67,6 +68,23 @@ class StepOutcome(NamedTuple):
 
 #: The one glimpse there is before a run's first observation.
 _UNSEEN = Glimpse((), (), ())
+
+_TEXTS: dict[tuple[Predicate, ...], list[str]] = {}
+"""The texts of tuples of predicates written in step records, by tuple: a box shows the same few
+tuples of percepts and actions step after step. Cleared when it reaches :data:`_TEXTS_KEPT`."""
+_TEXTS_KEPT = 4096
+
+
+def _texts(predicates: tuple[Predicate, ...]) -> list[str]:
+    """The texts of ``predicates``, as a new list (a record owns its lists). Looking a tuple up costs
+    C calls only (predicates hash in C, and interned ones compare by identity first); printing its
+    predicates anew cost a Python ``__str__`` call each."""
+    texts = _TEXTS.get(predicates)
+    if texts is None:
+        if len(_TEXTS) >= _TEXTS_KEPT:
+            _TEXTS.clear()
+        texts = _TEXTS[predicates] = [str(predicate) for predicate in predicates]
+    return texts.copy()
 
 
 def _implied(decision: Decision, external: bool) -> Chosen:
@@ -224,15 +242,15 @@ class Engine:
                 "stage": trainer.stage_name,
                 "trial": trainer.upcoming_trial,
                 "phase": trainer.phase_name,
-                "internal": [str(p) for p in decision.internal],
-                "percepts": [str(p) for p in glimpse.percepts],
-                "available": [str(p) for p in available],
+                "internal": _texts(decision.internal),
+                "percepts": _texts(glimpse.percepts),
+                "available": _texts(available),
                 "action": None if action is None else str(action),
                 "predictor": decision.predictor,
                 "requested_by": decision.requested_by,
                 "chosen": decision.chosen or _implied(decision, external),
                 "devices": box.devices,
-                "received": [str(p) for p in glimpse.received],
+                "received": _texts(glimpse.received),
             }
         )
         write(record)

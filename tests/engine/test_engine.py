@@ -296,3 +296,23 @@ def test_a_ctrl_c_while_the_run_is_being_closed_is_not_caught() -> None:
     with pytest.raises(KeyboardInterrupt):
         simulate(random_dmts(), sink, seed=0, max_steps=100)
     assert not any(isinstance(r, RunRecord) for r in sink.records)
+
+
+def test_each_step_record_owns_its_lists_of_texts() -> None:
+    """The texts of the percepts and actions come from a cache by tuple, but each record gets its
+    own lists: changing one record's list changes no other record."""
+    steps = run(random_dmts(), max_steps=200).steps
+    assert len(steps) == 200
+    for name in ("internal", "percepts", "available", "received"):
+        lists = [getattr(step, name) for step in steps]
+        assert len({id(texts) for texts in lists}) == len(lists), name
+    assert len({tuple(step.percepts) for step in steps}) < 20  # the same few percepts again and again: cached
+
+
+def test_the_cache_of_texts_stays_bounded() -> None:
+    from skinnerlab.engine import engine
+
+    predicates = [parse_predicate(f"SEE(light{i})") for i in range(engine._TEXTS_KEPT + 10)]
+    for predicate in predicates:
+        assert engine._texts((predicate,)) == [str(predicate)]
+    assert len(engine._TEXTS) <= engine._TEXTS_KEPT
