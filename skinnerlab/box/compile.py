@@ -126,14 +126,33 @@ def compile_condition(
             parts = [p for p in parts if p is not ALWAYS]
             if not parts:
                 return ALWAYS
-            return parts[0] if len(parts) == 1 else lambda s: all(p(s) for p in parts)
+            return _all_of(parts)
         if any(p is ALWAYS for p in parts):
             return ALWAYS
         parts = [p for p in parts if p is not NEVER]
         if not parts:
             return NEVER
-        return parts[0] if len(parts) == 1 else lambda s: any(p(s) for p in parts)
+        return _any_of(parts)
     raise TypeError(f"not a condition: {condition!r}")
+
+
+def _all_of(parts: list[Test]) -> Test:
+    """The tests one after another, stopping at the first that fails, as ``all`` would: a closure
+    a pair, since ``all`` over a generator cost a generator and a call a part, every step."""
+    first = parts[0]
+    if len(parts) == 1:
+        return first
+    rest = _all_of(parts[1:])
+    return lambda s: first(s) and rest(s)
+
+
+def _any_of(parts: list[Test]) -> Test:
+    """The tests one after another, stopping at the first that holds, as ``any`` would."""
+    first = parts[0]
+    if len(parts) == 1:
+        return first
+    rest = _any_of(parts[1:])
+    return lambda s: first(s) or rest(s)
 
 
 def compile_effect(

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from skinnerlab.box.compile import Situation, Test, compile_condition
+from skinnerlab.box.compile import ALWAYS, Situation, Test, compile_condition
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.protocol.model import GOTO, LOCATION, Box
 
@@ -99,7 +99,7 @@ class BoxSimulator:
         situation.percepts = percepts
         ordered: list[Predicate] = []
         for predicate, holds in self._stimuli:
-            if holds(situation):
+            if holds is ALWAYS or holds(situation):  # an identity test, not a call, where it always holds
                 percepts.add(predicate)
                 ordered.append(predicate)
         ordered.append(place)
@@ -120,7 +120,7 @@ class BoxSimulator:
                 received.append(reinforcer.predicate)
                 percepts.add(reinforcer.predicate)
         ordered.extend(received)
-        available = tuple(predicate for predicate, holds in self._actions if holds(situation))
+        available = tuple(predicate for predicate, holds in self._actions if holds is ALWAYS or holds(situation))
         return Glimpse(tuple(ordered), tuple(received), available)
 
     def set_devices(self, assignments: Iterable[tuple[str, str]]) -> None:

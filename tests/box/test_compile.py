@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from skinnerlab.box.compile import ALWAYS, NEVER, Situation, compile_condition, compile_effect
 from skinnerlab.engine.variables import FLAG_VALUES
@@ -92,3 +94,24 @@ def test_a_guarded_effect_with_a_false_comparison_is_dropped() -> None:
     assert compile_effect(effect, {"ratio": "2"}, {}, NO_DOMAINS) is None
     kept = compile_effect(effect, {"ratio": "4"}, {}, NO_DOMAINS)
     assert kept is not None and (kept.device, kept.state, kept.guard) == ("pump", "running", None)
+
+
+@given(values=st.lists(st.booleans(), min_size=1, max_size=6), any_of=st.booleans())
+def test_and_and_or_of_several_parts_hold_as_all_and_any_do(values: list[bool], any_of: bool) -> None:
+    """``d0 = on & d1 = on & ...`` over devices set to random states: the compiled test holds
+    exactly when ``all`` (or ``any``) of its parts do, and judges them left to right, stopping as
+    they stop."""
+    names = [f"d{i}" for i in range(len(values))]
+    text = (" | " if any_of else " & ").join(f"{name} = on" for name in names)
+    read: list[str] = []
+
+    class Devices(dict[str, str]):
+        def __getitem__(self, name: str) -> str:
+            read.append(name)
+            return super().__getitem__(name)
+
+    devices = Devices({name: "on" if value else "off" for name, value in zip(names, values, strict=True)})
+    test = compiled(text, {})
+    assert test(Situation(devices, "home")) == (any(values) if any_of else all(values))
+    stop = next((i for i, value in enumerate(values) if value is any_of), len(values) - 1)
+    assert read == names[: stop + 1]
