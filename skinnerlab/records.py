@@ -91,12 +91,16 @@ _FIELDS: dict[type[Record], tuple[str, ...] | None] = {}
 
 def _plain_fields(cls: type[Record]) -> tuple[str, ...] | None:
     """A record type's field names in order, if ``model_construct`` makes its records with nothing
-    more than they hold (no extra values kept, private attributes or post-init hook); else None."""
+    more than they hold (not a root model; no extra values kept, private attributes or post-init
+    hook); else None."""
     try:
         return _FIELDS[cls]
     except KeyError:
         plain = not (
-            cls.__private_attributes__ or cls.__pydantic_post_init__ or cls.model_config.get("extra") == "allow"
+            cls.__pydantic_root_model__
+            or cls.__private_attributes__
+            or cls.__pydantic_post_init__
+            or cls.model_config.get("extra") == "allow"
         )
         names = _FIELDS[cls] = tuple(cls.model_fields) if plain else None
         return names

@@ -83,8 +83,7 @@ class Moment:
 
     @classmethod
     def of(cls, memory: WorkingMemory, here: str, available: frozenset[Predicate]) -> Moment:
-        ages = memory.index()
-        return cls(memory.at(0), ages, ages.keys(), here, available)  # a view of its keys, not a set made
+        return cls(memory.at(0), memory.index(), memory.remembered_now(), here, available)
 
 
 class Planner:

@@ -12,7 +12,7 @@ action selection, which terms hold or can be made to hold a step or two ahead.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, KeysView, Mapping
 
 from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.term import TemporalTag, Term
@@ -57,7 +57,6 @@ class WorkingMemory:
         self._facts: dict[Predicate, _Fact] = {}
         self._terms_named: dict[str, set[Term]] = {}  # the terms of every fact made, by predicate name
         self._ages: dict[Predicate, list[int]] | None = None  # rebuilt once per step
-        self._remembered: frozenset[Predicate] | None = None  # its keys, for subset tests
         self._oldest = 0  # the largest persistence of any fact made: no older step is remembered
 
     def _fact(self, predicate: Predicate) -> _Fact:
@@ -86,7 +85,7 @@ class WorkingMemory:
         if len(steps) > self.depth:
             steps.pop()
         self.actions.appendleft(None)
-        self._ages = self._remembered = None
+        self._ages = None
 
     def note(self, predicate: Predicate) -> None:
         """Add a predicate to the present step (an internal one, once it is known)."""
@@ -103,7 +102,7 @@ class WorkingMemory:
         previous = self.actions[0]
         if previous is not None:
             self._set_present(self.history[0] - {previous})
-            self._ages = self._remembered = None
+            self._ages = None
         self.act(action)
 
     def _add_now(self, predicate: Predicate) -> None:
@@ -114,7 +113,6 @@ class WorkingMemory:
         ages = self._ages
         if ages is not None:  # age 0 is within every persistence: extend the index, do not rebuild it
             ages[predicate] = [0, *ages.get(predicate, ())]
-            self._remembered = None
 
     def _set_present(self, present: frozenset[Predicate]) -> None:
         self.history[0] = present
@@ -147,12 +145,9 @@ class WorkingMemory:
         """The ages, youngest first, at which ``predicate`` was true and is still remembered."""
         return tuple(self.index().get(predicate, ()))
 
-    def remembered_now(self) -> frozenset[Predicate]:
-        """Every predicate with a retrievable age."""
-        remembered = self._remembered
-        if remembered is None:
-            remembered = self._remembered = frozenset(self.index())
-        return remembered
+    def remembered_now(self) -> KeysView[Predicate]:
+        """Every predicate with a retrievable age: a view of :meth:`index`'s keys (a set's tests, no set made)."""
+        return self.index().keys()
 
     def age_of(self, predicate: Predicate, *, since: int = 0) -> int | None:
         """The age of the latest step, at ``since`` steps ago or earlier, at which ``predicate`` was
