@@ -15,7 +15,7 @@ number when the trial compiles, from a protocol built around the checker, is a V
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Set
 from dataclasses import dataclass
 
 from skinnerlab.language.expression import (
@@ -41,14 +41,17 @@ __all__ = ["ALWAYS", "NEVER", "CompiledEffect", "Situation", "Test", "compile_co
 
 
 class Situation:
-    """What conditions are judged against at one step: device states, place, percepts, action."""
+    """What conditions are judged against at one step: device states, place, percepts, action.
+
+    ``percepts`` is read, never changed in place: the box gives the same set for each step in a
+    state, and a step's percepts are given to the subject too."""
 
     __slots__ = ("action", "devices", "location", "percepts")
 
     def __init__(self, devices: dict[str, str], location: str) -> None:
         self.devices = devices
         self.location = location
-        self.percepts: set[Predicate] = set()
+        self.percepts: Set[Predicate] = frozenset()
         self.action: Predicate | None = None
 
 

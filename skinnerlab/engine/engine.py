@@ -68,6 +68,7 @@ class StepOutcome(NamedTuple):
 
 #: The one glimpse there is before a run's first observation.
 _UNSEEN = Glimpse((), (), ())
+_NONE: frozenset[Predicate] = frozenset()
 
 _TEXTS: dict[tuple[Predicate, ...], list[str]] = {}
 """The texts of tuples of predicates written in step records, by tuple: a box shows the same few
@@ -236,21 +237,22 @@ class Engine:
         situation = box.situation
         situation.action = action
         self._recorded = t  # set first: a Ctrl-C during the write must not close the run before t
+        internal = decision.internal
         record = StepRecord.unchecked(  # every field, in order: its __dict__ as it stands
             {
                 "t": t,
                 "stage": trainer.stage_name,
                 "trial": trainer.upcoming_trial,
                 "phase": trainer.phase_name,
-                "internal": _texts(decision.internal),
-                "percepts": _texts(glimpse.percepts),
-                "available": _texts(available),
+                "internal": _texts(internal) if internal else [],
+                "percepts": list(glimpse.percept_texts),  # the record's own lists and dictionary
+                "available": list(glimpse.available_texts),
                 "action": None if action is None else str(action),
                 "predictor": decision.predictor,
                 "requested_by": decision.requested_by,
                 "chosen": decision.chosen or _implied(decision, external),
-                "devices": box.devices,
-                "received": _texts(glimpse.received),
+                "devices": box.devices.copy(),
+                "received": list(glimpse.received_texts),
             }
         )
         write(record)
@@ -343,8 +345,11 @@ class Engine:
         """Observe the box at the coming step (which uses up the reinforcers received)."""
         glimpse = self.box.observe(self.t, self.trainer.withheld_reinforcers)
         self._glimpse = glimpse
-        primary = self.box.primary_reinforcers
-        received = frozenset(r for r in glimpse.received if r in primary) if glimpse.received else frozenset()
+        if glimpse.received:
+            primary = self.box.primary_reinforcers
+            received = frozenset(r for r in glimpse.received if r in primary)
+        else:
+            received = _NONE
         observation = Observation(self.t, frozenset(self.box.situation.percepts), glimpse.available, received)
         self._observation = observation
         return observation

@@ -3,9 +3,14 @@ engine's load for benchmarks)."""
 
 from __future__ import annotations
 
-from skinnerlab.subjects.subject import Decision, Observation, Subject
+import random
+
+from skinnerlab.language.predicate import Predicate
+from skinnerlab.subjects.subject import Decision, Observation, Subject, SubjectContext
 
 __all__ = ["RandomSubject"]
+
+_IDLE = Decision(None, chosen="idle")
 
 
 class RandomSubject(Subject):
@@ -13,8 +18,16 @@ class RandomSubject(Subject):
 
     kind = "random"
 
+    def __init__(self, context: SubjectContext, rng: random.Random) -> None:
+        super().__init__(context, rng)
+        self._decisions: dict[Predicate, Decision] = {}  # a decision is immutable: one made for each action
+
     def act(self, observation: Observation) -> Decision:
         available = observation.available
         if not available:
-            return Decision(None, chosen="idle")
-        return Decision(available[self.rng.randrange(len(available))], chosen="random")
+            return _IDLE
+        action = self.rng.choice(available)  # the draw randrange(len(available)) makes, without its checks
+        decision = self._decisions.get(action)
+        if decision is None:
+            decision = self._decisions[action] = Decision(action, chosen="random")
+        return decision

@@ -299,11 +299,11 @@ def test_a_ctrl_c_while_the_run_is_being_closed_is_not_caught() -> None:
 
 
 def test_each_step_record_owns_its_lists_of_texts() -> None:
-    """The texts of the percepts and actions come from a cache by tuple, but each record gets its
-    own lists: changing one record's list changes no other record."""
+    """The texts of the percepts and actions are made once for each state of the box, but each
+    record gets its own lists and its own devices: changing one record changes no other, nor the box."""
     steps = run(random_dmts(), max_steps=200).steps
     assert len(steps) == 200
-    for name in ("internal", "percepts", "available", "received"):
+    for name in ("internal", "percepts", "available", "received", "devices"):
         lists = [getattr(step, name) for step in steps]
         assert len({id(texts) for texts in lists}) == len(lists), name
     assert len({tuple(step.percepts) for step in steps}) < 20  # the same few percepts again and again: cached
