@@ -217,11 +217,11 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
             bits = self._observations.get(observation.percepts)
             if bits is None:
                 bits = self._new_observation(observation.percepts)
-            trainer = engine.trainer
+            stage, trial, phase = engine.trainer.place()
             info = {
-                "stage": trainer.stage_name,
-                "trial": trainer.upcoming_trial,
-                "phase": trainer.phase_name,
+                "stage": stage,
+                "trial": trial,
+                "phase": phase,
                 "percepts": self.percept_names,
                 "action_mask": cached[0].copy(),
             }
@@ -285,11 +285,11 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
 
     def _info(self, outcome: StepOutcome | None, mask: NDArray[np.int8]) -> dict[str, Any]:
         """The step's ``info`` (the coming step's stage, trial and phase; what ended at this step)."""
-        trainer = self._engine.trainer
+        stage, trial, phase = self._engine.trainer.place()
         info: dict[str, Any] = {
-            "stage": trainer.stage_name,
-            "trial": trainer.upcoming_trial,
-            "phase": trainer.phase_name,
+            "stage": stage,
+            "trial": trial,
+            "phase": phase,
             "percepts": self.percept_names,
             "action_mask": mask,
         }

@@ -75,7 +75,10 @@ class Record(BaseModel):
         makes, in a third of its time (no Python loop over the fields), for the engine's hot
         path (a step record a step). ``values`` is kept as the record's ``__dict__``: it must name
         every field, in the order the type declares them; otherwise this is ``model_construct``."""
-        if tuple(values) != _plain_fields(cls):
+        names = _FIELDS.get(cls)
+        if names is None:
+            names = _plain_fields(cls)
+        if tuple(values) != names:
             return cast("Self", cls.model_construct(**values))  # the pydantic plugin types it as Record
         record = object.__new__(cls)  # as model_construct: BaseModel has no __new__ of its own
         _set(record, "__dict__", values)

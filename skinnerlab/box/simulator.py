@@ -29,6 +29,7 @@ class Glimpse(NamedTuple):
     percept_texts: tuple[str, ...] = ()  # each percept printed, in order (made once for each state)
     received_texts: tuple[str, ...] = ()
     available_texts: tuple[str, ...] = ()
+    offered: frozenset[Predicate] = frozenset()  # the available actions as a set: membership without a Python ``==``
 
 
 def _glimpse(
@@ -42,6 +43,7 @@ def _glimpse(
         tuple(map(str, percepts)),
         tuple(map(str, received)),
         tuple(map(str, available)),
+        frozenset(available),
     )
 
 

@@ -66,6 +66,8 @@ class StepOutcome(NamedTuple):
         return self.ending is not None
 
 
+_outcome = tuple.__new__
+
 #: The one glimpse there is before a run's first observation.
 _UNSEEN = Glimpse((), (), ())
 _NONE: frozenset[Predicate] = frozenset()
@@ -205,7 +207,7 @@ class Engine:
         run has ended, as Gymnasium's ``ResetNeeded`` does.
         """
         record = self._step(decision)
-        return StepOutcome(record, self._ended, self.ending)
+        return _outcome(StepOutcome, (record, self._ended, self.ending))  # its __new__, without the Python call
 
     def _step(self, decision: Decision | None) -> StepRecord | None:
         """The step itself: :meth:`step` without its outcome (which :meth:`run` does not need)."""
@@ -226,7 +228,8 @@ class Engine:
             self._close("script")
             return None
         action = decision.action
-        if action is not None and action not in available:
+        # the set first: a tuple's "in" calls a predicate's Python __eq__ on each one before it
+        if action is not None and action not in glimpse.offered and action not in available:
             chooser = "the decision given to Engine.step" if external else f"the {self._subject_name()} subject"
             raise SubjectError(
                 f"step {t}: {chooser} chose {action}, which is not available "
@@ -238,12 +241,13 @@ class Engine:
         situation.action = action
         self._recorded = t  # set first: a Ctrl-C during the write must not close the run before t
         internal = decision.internal
+        stage, trial, phase = trainer.place()
         record = StepRecord.unchecked(  # every field, in order: its __dict__ as it stands
             {
                 "t": t,
-                "stage": trainer.stage_name,
-                "trial": trainer.upcoming_trial,
-                "phase": trainer.phase_name,
+                "stage": stage,
+                "trial": trial,
+                "phase": phase,
                 "internal": _texts(internal) if internal else [],
                 "percepts": list(glimpse.percept_texts),  # the record's own lists and dictionary
                 "available": list(glimpse.available_texts),
@@ -268,8 +272,9 @@ class Engine:
                     write(snapshot)
         self._ended = ended
         box.advance(assignments, action)
-        self.t = t + 1
-        self._close_if_over()
+        self.t = t = t + 1
+        if trainer.finished or (self.max_steps is not None and t >= self.max_steps):
+            self._close_if_over()
         return record
 
     def run(self, between: Callable[[], None] | None = None) -> RunEnding:

@@ -92,6 +92,15 @@ class Trainer:
         """The trial in progress, or the next one between trials."""
         return self.trial.number if self.trial is not None else self.trial_number + 1
 
+    def place(self) -> tuple[str, int, str | None]:
+        """:attr:`stage_name`, :attr:`upcoming_trial` and :attr:`phase_name`, in one call: the engine
+        and the Gymnasium environment read all three every step."""
+        progress, trial = self.progress, self.trial
+        stage = progress.stage.name if progress is not None else self.protocol.stages[-1].name
+        if trial is not None:
+            return stage, trial.number, trial.phase.name
+        return stage, self.trial_number + 1, None
+
     @property
     def free_operant(self) -> FreeOperantRun | None:
         """The free-operant schedule that ran at the last step (its ``reinforced_by``, ``component``,

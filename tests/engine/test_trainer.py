@@ -8,7 +8,7 @@ import itertools
 import pytest
 from engine_support import DELAYED_MATCH, SWITCH_PRESS, DmtsPlayer, dmts_stage, protocol_from, run, script
 
-from skinnerlab.engine import generator
+from skinnerlab.engine import generator, subject_context
 from skinnerlab.protocol.model import Criterion
 from skinnerlab.subjects import Decision, Observation, Subject
 from skinnerlab.trace.tables import accuracy
@@ -576,3 +576,28 @@ def test_the_inter_trial_interval_runs_on_through_a_stage_without_trials() -> No
     # The 5-step interval after trial 1 elapsed during b: c's trial starts on c's first step.
     assert [(t.stage, t.start, t.t) for t in records.trials] == [("a", 0, 0), ("c", 11, 11)]
     assert records.step(11).phase == "lever"
+
+
+def test_place_is_the_stage_trial_and_phase_read_one_by_one() -> None:
+    """``place()`` is the engine's one call for what its three properties say, at every step and after the end."""
+    from skinnerlab.engine import Engine, NullSink
+    from skinnerlab.subjects import RandomSubject
+
+    protocol = dmts_stage(3)
+    engine = Engine(
+        protocol,
+        NullSink(),
+        seed=1,
+        subject=RandomSubject(subject_context(protocol.box), generator(1, "s")),
+        max_steps=3000,
+    )
+    engine.reset()
+    seen = set()
+    while True:
+        trainer = engine.trainer
+        assert trainer.place() == (trainer.stage_name, trainer.upcoming_trial, trainer.phase_name)
+        seen.add(trainer.phase_name is None)
+        if engine.done:
+            break
+        engine.step()
+    assert seen == {True, False}  # in trials and between them
