@@ -29,7 +29,7 @@ import orjson
 
 from skinnerlab.records import Record
 
-__all__ = ["encoder", "fast"]
+__all__ = ["encoder", "fast", "plain"]
 
 _PLAIN: frozenset[object] = frozenset({str, int, bool, type(None)})
 """Leaf types whose JSON orjson and pydantic write alike, whatever the value."""
@@ -80,6 +80,13 @@ def fast(cls: type[Record]) -> tuple[str, ...] | None:
         elif not _plain(field.annotation):
             return None
     return tuple(floats)
+
+
+@functools.cache  # once a record type and process: it reads the model's fields
+def plain(cls: type[Record]) -> bool:
+    """Whether a record of type ``cls`` is written as orjson writes its ``__dict__`` (when orjson does
+    not refuse a value; :func:`encoder`'s function then falls back to pydantic): no float fields."""
+    return fast(cls) == ()
 
 
 @functools.cache  # once a record type and process: it reads the model's fields

@@ -16,11 +16,11 @@ killed run loses the same stretch of steps and events: those of the two chunks b
 
 from __future__ import annotations
 
+import functools
 import struct
 import threading
-import zlib
 from collections import defaultdict
-from collections.abc import Collection
+from collections.abc import Callable, Collection, Sequence
 from typing import Protocol
 
 import zstandard
@@ -42,6 +42,7 @@ from mcap.records import (
     Statistics,
     SummaryOffset,
 )
+from zlib_ng.zlib_ng import crc32  # zlib's CRC-32, a tenth of its time (SIMD): the trace's CRCs
 
 __all__ = ["MAGIC", "SEQUENCE_MODULUS", "SplitWriter"]
 
@@ -80,6 +81,30 @@ def _compressor() -> zstandard.ZstdCompressor:
     if compressor is None:
         compressor = _COMPRESSORS.zstd = zstandard.ZstdCompressor(level=3)
     return compressor
+
+
+def _record_bytes(record: McapRecord) -> bytes:
+    """One record's bytes, as ``mcap``'s writer writes it."""
+    builder = RecordBuilder()
+    record.write(builder)
+    data: bytes = builder.end()
+    return data
+
+
+@functools.lru_cache(maxsize=1024)
+def _schema_record(schema_id: int, name: str, encoding: str, data: bytes) -> bytes:
+    """A schema record's bytes, made once a process: every trace registers the same schemas, and
+    ``mcap``'s records are written field by field in Python (schemas and channels, written twice a
+    trace, were about half of what opening and closing a trace cost)."""
+    return _record_bytes(Schema(id=schema_id, name=name, encoding=encoding, data=data))
+
+
+@functools.lru_cache(maxsize=1024)
+def _channel_record(channel_id: int, topic: str, message_encoding: str, schema_id: int) -> bytes:
+    """A channel record's bytes (no metadata), made once a process."""
+    return _record_bytes(
+        Channel(id=channel_id, topic=topic, message_encoding=message_encoding, schema_id=schema_id, metadata={})
+    )
 
 
 def _message_index(channel_id: int, entries: list[int]) -> bytes:
@@ -148,9 +173,10 @@ class SplitWriter:
         self._chunk_size = chunk_size
         self._bulk_topics = frozenset(bulk_topics)
         self._data_crc: int | None = 0 if data_crc else None
-        self._schemas: list[Schema] = []
-        self._channels: list[Channel] = []
+        self._schemas: list[bytes] = []  # each one's record, written again in the summary
+        self._channels: list[bytes] = []
         self._bulk_channels: set[int] = set()
+        self._appenders: dict[int, Callable[[int, bytes, int, int], None]] = {}
         self._bulk = _ChunkBuilder(min(chunk_size, 16 * 1024 * 1024) + _ROOM)
         self._events = _ChunkBuilder(_ROOM)
         self._chunk_indexes: list[ChunkIndex] = []
@@ -165,15 +191,13 @@ class SplitWriter:
     def _emit(self, data: bytes) -> None:
         """Write bytes of the data section, keeping its CRC."""
         if self._data_crc is not None:
-            self._data_crc = zlib.crc32(data, self._data_crc)
+            self._data_crc = crc32(data, self._data_crc)
         self._out.write(data)
 
-    def _emit_record(self, record: McapRecord) -> tuple[int, int]:
-        """Write one record at once; its offset and length."""
-        builder = RecordBuilder()
-        record.write(builder)
+    def _emit_record(self, record: McapRecord | bytes) -> tuple[int, int]:
+        """Write one record (or its bytes) at once; its offset and length."""
+        data = record if isinstance(record, bytes) else _record_bytes(record)
         offset = self._out.tell()
-        data = builder.end()
         self._emit(data)
         return offset, len(data)
 
@@ -205,57 +229,69 @@ class SplitWriter:
 
     def register_schema(self, *, name: str, encoding: str, data: bytes) -> int:
         """A schema, written at once outside chunks; its id (from 1)."""
-        schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
+        schema = _schema_record(len(self._schemas) + 1, name, encoding, data)
         self._schemas.append(schema)
         self._emit_record(schema)
-        return schema.id
+        return len(self._schemas)
 
     def register_channel(self, *, topic: str, message_encoding: str, schema_id: int) -> int:
         """A channel, written at once outside chunks; its id (from 1)."""
-        channel = Channel(
-            id=len(self._channels) + 1, topic=topic, message_encoding=message_encoding, schema_id=schema_id, metadata={}
-        )
+        channel_id = len(self._channels) + 1
+        channel = _channel_record(channel_id, topic, message_encoding, schema_id)
         self._channels.append(channel)
         if topic in self._bulk_topics:
-            self._bulk_channels.add(channel.id)
+            self._bulk_channels.add(channel_id)
+        self._appenders[channel_id] = self.appender(channel_id)
         self._emit_record(channel)
-        return channel.id
+        return channel_id
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
-        """Append a message to its stream's chunk, finishing chunks that are full (by position or by
-        keyword, as ``mcap``'s writer takes them; the trace writer passes them by position, once a
-        record). The record's bytes are packed here at once, as ``mcap.records.Message.write`` lays
-        them out field by field, and its offset noted in its channel's index."""
-        bulk = channel_id in self._bulk_channels
-        chunk = self._bulk if bulk else self._events
-        # the chunk's span: comparisons, not min() and max(), which cost a builtin call each
-        if log_time < chunk.start_time:
-            chunk.start_time = log_time
-        if log_time > chunk.end_time:
-            chunk.end_time = log_time
-        start = chunk.size
-        index = chunk.indexes.get(channel_id)
-        if index is None:
-            index = chunk.indexes[channel_id] = []
-        index += (log_time, start)
-        length = len(data)
-        head = start + _HEAD
-        end = chunk.size = head + length
-        records = chunk.records
-        if end > len(records):
-            records = chunk.room(end)
-        _pack_head(records, start, _MESSAGE, _MESSAGE_FIELDS + length, channel_id, sequence, log_time, publish_time)
-        records[head:end] = data
-        if end > self._chunk_size:
-            if bulk:
-                self._finish_chunks()
-            else:
-                self._finish_chunk(self._events)
-                self._events.reset()
+        """Append a message to its channel's stream (by position or by keyword, as ``mcap``'s writer
+        takes them): what :meth:`appender`'s function for the channel does."""
+        self._appenders[channel_id](log_time, data, publish_time, sequence)
+
+    def appender(self, channel_id: int) -> Callable[[int, bytes, int, int], None]:
+        """The function that appends a message on a registered channel to its stream's chunk (its log
+        time, data, publish time and sequence), finishing chunks that are full: the trace writer
+        calls it once a record, the hot path. The record's bytes are packed at once, as
+        ``mcap.records.Message.write`` lays them out field by field, and its offset noted in its
+        channel's index. What it reads is bound once (a closure's cells cost less than attributes)."""
+        chunk = self._bulk if channel_id in self._bulk_channels else self._events
+        finish = self._finish_chunks if chunk is self._bulk else self._finish_events
+        chunk_size = self._chunk_size
+
+        def append(log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
+            # the chunk's span: comparisons, not min() and max(), which cost a builtin call each
+            if log_time < chunk.start_time:
+                chunk.start_time = log_time
+            if log_time > chunk.end_time:
+                chunk.end_time = log_time
+            start = chunk.size
+            index = chunk.indexes.get(channel_id)
+            if index is None:
+                index = chunk.indexes[channel_id] = []
+            index += (log_time, start)
+            length = len(data)
+            head = start + _HEAD
+            end = chunk.size = head + length
+            records = chunk.records
+            if end > len(records):
+                records = chunk.room(end)
+            _pack_head(records, start, _MESSAGE, _MESSAGE_FIELDS + length, channel_id, sequence, log_time, publish_time)
+            records[head:end] = data
+            if end > chunk_size:
+                finish()
+
+        return append
 
     def flush(self) -> None:
         """Finish the chunks being built now (as ``mcap.writer.Writer.flush`` does), so they reach the file."""
         self._finish_chunks()
+
+    def _finish_events(self) -> None:
+        """Finish the event chunk alone (it is full; the step chunk goes on)."""
+        self._finish_chunk(self._events)
+        self._events.reset()
 
     def _finish_chunks(self) -> None:
         """Finish the event chunk, then the step chunk (either may be empty)."""
@@ -279,7 +315,7 @@ class SplitWriter:
         size = builder.size
         with memoryview(builder.records)[:size] as raw:  # released at once: the buffer may grow later
             compressed = _compressor().compress(raw)
-            crc = zlib.crc32(raw)
+            crc = crc32(raw)
         chunk = Chunk(
             message_start_time=builder.start_time,
             message_end_time=builder.end_time,
@@ -320,10 +356,13 @@ class SplitWriter:
         summary = RecordBuilder()
         offsets: list[SummaryOffset] = []
 
-        def group(opcode: Opcode, records: list[McapRecord]) -> None:
+        def group(opcode: Opcode, records: Sequence[McapRecord | bytes]) -> None:
             begin = summary.count
             for record in records:
-                record.write(summary)
+                if isinstance(record, bytes):
+                    summary.write(record)
+                else:
+                    record.write(summary)
             if records:
                 offsets.append(SummaryOffset(opcode, summary_start + begin, summary.count - begin))
 
@@ -348,8 +387,8 @@ class SplitWriter:
         for offset in offsets:
             offset.write(summary)
         data = summary.end()
-        crc = zlib.crc32(data)
-        crc = zlib.crc32(struct.pack("<BQQQ", Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start), crc)
+        crc = crc32(data)
+        crc = crc32(struct.pack("<BQQQ", Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start), crc)
         footer = RecordBuilder()
         Footer(summary_start=summary_start, summary_offset_start=summary_offset_start, summary_crc=crc).write(footer)
         self._out.write(data + footer.end() + MAGIC)

@@ -16,11 +16,12 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO, cast
 
+import orjson
 from mcap.well_known import MessageEncoding, SchemaEncoding
 
 from skinnerlab.errors import TraceError
 from skinnerlab.records import RECORD_TYPES, Record, StepRecord, TrainerRecord
-from skinnerlab.trace.encoding import encoder
+from skinnerlab.trace.encoding import encoder, plain
 from skinnerlab.trace.layout import SEQUENCE_MODULUS, SplitWriter
 
 __all__ = ["NS_PER_STEP", "ON_FIRST_USE", "SCHEMA_PREFIX", "TraceWriter", "library_name", "schema_bytes"]
@@ -30,6 +31,10 @@ NS_PER_STEP = 1_000_000_000
 A protocol's ``step:`` sets another length (``step: 100ms``), which the trace's ``run`` metadata records
 as ``step_ns``, so that any MCAP viewer's time axis is the protocol's."""
 
+
+_Channel = tuple[Callable[[Record], bytes] | None, Callable[[int, bytes, int, int], None]]
+"""A record type's encoder (None: orjson's bytes of its ``__dict__``) and its channel's appender."""
+_dumps, _REFUSED = orjson.dumps, orjson.JSONEncodeError
 
 SCHEMA_PREFIX = "skinnerlab."
 """Schema names are ``skinnerlab.<RecordClass>``."""
@@ -94,7 +99,7 @@ class TraceWriter:
                 self._writer.add_metadata(name, {key: values[key] for key in sorted(values)})
             for name, media_type, data in attachments:
                 self._writer.add_attachment(create_time=0, log_time=0, name=name, media_type=media_type, data=data)
-            self._channels: dict[type[Record], tuple[int, Callable[[Record], bytes]]] = {}
+            self._channels: dict[type[Record], _Channel] = {}
             for cls in RECORD_TYPES:
                 if cls not in ON_FIRST_USE:
                     self._register(cls)
@@ -107,17 +112,23 @@ class TraceWriter:
     def write(self, record: Record) -> None:
         """Append one record at log time ``record.t`` steps (of ``ns_per_step``); ``t`` must not go backwards."""
         known = self._channels.get(type(record))  # none once closed: close() empties it
-        channel, encode = self._first_of_its_type(record) if known is None else known
+        encode, append = self._first_of_its_type(record) if known is None else known
         t = record.t
         if t < self._last_t:  # and so a negative t, since the first record's bound is 0
             raise self._backwards(record)
         self._last_t = t
         ns = t * self._ns_per_step
-        # channel, log time, data, publish time, sequence: by position, a keyword call costs more
-        self._writer.add_message(channel, ns, encode(record), ns, self.count % SEQUENCE_MODULUS)
+        if encode is None:  # orjson writes it (plain(); the hot path: a call less than encode's)
+            try:
+                data = _dumps(record.__dict__)
+            except _REFUSED:
+                data = encoder(type(record))(record)  # which falls back to pydantic
+        else:
+            data = encode(record)
+        append(ns, data, ns, self.count % SEQUENCE_MODULUS)  # log time, data, publish time, sequence
         self.count += 1
 
-    def _first_of_its_type(self, record: Record) -> tuple[int, Callable[[Record], bytes]]:
+    def _first_of_its_type(self, record: Record) -> _Channel:
         """The channel and encoder of a record type written on first use (:data:`ON_FIRST_USE`),
         registered now; an error for a closed trace or a type that is not a record of the trace."""
         if self._closed:
@@ -134,15 +145,16 @@ class TraceWriter:
             return ValueError(f"a record's t cannot be negative: {name} at t={t}")
         return ValueError(f"records must come in nondecreasing t: {name} at t={t} after t={self._last_t}")
 
-    def _register(self, cls: type[Record]) -> tuple[int, Callable[[Record], bytes]]:
-        """Register the schema and channel of a record type; its channel id and its encoder."""
+    def _register(self, cls: type[Record]) -> _Channel:
+        """Register the schema and channel of a record type; its encoder (None: orjson's bytes of its
+        ``__dict__``) and the function that appends its messages to the file's chunks."""
         schema_id = self._writer.register_schema(
             name=SCHEMA_PREFIX + cls.__name__, encoding=SchemaEncoding.JSONSchema, data=schema_bytes(cls)
         )
         channel = self._writer.register_channel(
             topic=cls.topic, message_encoding=MessageEncoding.JSON, schema_id=schema_id
         )
-        known = self._channels[cls] = (channel, encoder(cls))
+        known = self._channels[cls] = (None if plain(cls) else encoder(cls), self._writer.appender(channel))
         return known
 
     def write_all(self, records: Sequence[Record]) -> None:

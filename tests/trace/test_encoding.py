@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import types
 import typing
+from pathlib import Path
 from typing import Any, Literal
 
 import pytest
@@ -14,8 +15,8 @@ from pydantic import Field, computed_field, field_serializer
 from pydantic_core import PydanticSerializationError
 from typing_extensions import is_typeddict
 
-from skinnerlab.records import RECORD_TYPES, PredictorRecord, Record, StepRecord, TrialRecord
-from skinnerlab.trace.encoding import encoder, fast
+from skinnerlab.records import RECORD_TYPES, MeasuresRecord, PredictorRecord, Record, StepRecord, TrialRecord
+from skinnerlab.trace.encoding import encoder, fast, plain
 
 TEXT = st.text(st.characters(codec="utf-8") | st.sampled_from('"\\\n\t\x00\x1f\x7f\u2028\u00e9\U0001f400'))
 """Any text, with more of the characters JSON escapes (or might): quotes, backslashes, controls."""
@@ -142,3 +143,28 @@ def test_a_model_that_changes_its_json_is_left_to_pydantic(cls: type[Record]) ->
     assert encoder(cls) == cls.__pydantic_serializer__.to_json
     record = cls(t=0, name="ab") if cls is not _Nested else cls(t=0, rates=[1.0, 2])
     assert encoder(cls)(record) == record.model_dump_json().encode()
+
+
+def test_the_writer_writes_what_the_encoder_writes_even_where_orjson_refuses(tmp_path: Path) -> None:
+    """The trace writer encodes a plain record type itself (orjson of its ``__dict__``, a call less);
+    a value orjson refuses (an integer past 64 bits) still comes out as pydantic writes it."""
+    from mcap.reader import make_reader
+
+    from skinnerlab.trace import TraceWriter
+
+    assert plain(StepRecord) and not plain(MeasuresRecord)
+    step = dict(stage="s", trial=1, phase=None, internal=[], percepts=["AT(a)"], available=[], action=None)
+    records = [
+        StepRecord.model_construct(t=0, **step, predictor=None, devices={"d": "on"}),
+        StepRecord.model_construct(t=1, **step, predictor=2**70, devices={}),  # orjson refuses it
+        TrialRecord.model_construct(
+            t=1, stage="s", trial=1, index=1, start=0, outcome="correct", choice=None, correction=False, variables={}
+        ),
+    ]
+    path = tmp_path / "run.mcap"
+    with TraceWriter(path, metadata={}) as writer:
+        writer.write_all(records)
+    with path.open("rb") as stream:
+        data = {message.log_time: message.data for _, _, message in make_reader(stream).iter_messages(topics=["/step"])}
+    assert [data[0], data[1_000_000_000]] == [record.model_dump_json().encode() for record in records[:2]]
+    assert b'"predictor":1180591620717411303424' in data[1_000_000_000]
