@@ -55,7 +55,7 @@ from skinnerlab.language.predicate import Predicate
 from skinnerlab.language.schedule import to_nanoseconds
 from skinnerlab.outputs import check_output, clear_partial, partial_path
 from skinnerlab.protocol import LoadedProtocol, Override, load_protocol, parse_override, parse_protocol
-from skinnerlab.records import StageRecord, StepRecord, TrialRecord
+from skinnerlab.records import Record, StageRecord, StepRecord, TrialRecord
 from skinnerlab.run import applied_max_steps, trace_metadata
 from skinnerlab.subjects import Decision, Observation, Subject
 from skinnerlab.trace.ownership import is_skinnerlab_trace, written_by_skinnerlab
@@ -97,13 +97,13 @@ def _check_seed(seed: object) -> int:
     return int(seed)
 
 
-_NO_OP = Decision(None)
+_NO_OP = Decision(None, chosen="idle")  # chosen as the engine would say: no call to work it out, every step
 """The decision an unavailable action becomes: the step is taken with no action."""
 
 
-def _add_ended(info: dict[str, Any], outcome: StepOutcome) -> None:
+def _add_ended(info: dict[str, Any], ended: list[Record]) -> None:
     """Put what ended at the step in ``info``: ``outcome`` (a trial's) and ``stage_ended`` (a stage's name)."""
-    for record in outcome.ended:
+    for record in ended:
         if isinstance(record, TrialRecord):
             info["outcome"] = record.outcome
         elif isinstance(record, StageRecord):
@@ -158,7 +158,7 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
         # available actions -> (action mask, indices offered); a protocol has few distinct ones
         self._masks: dict[tuple[Predicate, ...], tuple[NDArray[np.int8], frozenset[int]]] = {}
         self._count = len(self.actions)
-        self._decisions = tuple(Decision(action) for action in self.actions)
+        self._decisions = tuple(Decision(action, chosen="external") for action in self.actions)
         self._offered: frozenset[int] = frozenset()  # the indices the coming step offers
         self._none_available = np.zeros(len(self.actions), dtype=np.int8)
         outside = _Outside(subject_context(box), random.Random(0))
@@ -205,10 +205,12 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
         if not 0 <= index < self._count:
             raise SkinnerlabError(f"action {action!r} is not in Discrete({self._count})")
         engine = self._engine
-        outcome = engine.step(self._decisions[index] if index in self._offered else _NO_OP)
-        self._last = outcome.record
-        if outcome.ending is None:
-            observation = engine.observation
+        # Engine.step and Engine.observation without what this adapter does not need each step: the
+        # StepOutcome (built below only at the end) and the property's checks (the run goes on)
+        self._last = record = engine._step(self._decisions[index] if index in self._offered else _NO_OP)
+        ending = engine.ending
+        if ending is None:
+            observation = engine._observe()
             # the cached arrays of what was seen before (nearly every step), copied: the agent may keep them
             cached = self._masks.get(observation.available)
             if cached is None:
@@ -223,15 +225,14 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
                 "trial": trial,
                 "phase": phase,
                 "percepts": self.percept_names,
-                "action_mask": cached[0].copy(),
+                "action_mask": cached[0].__copy__(),  # a new array, as copy() makes, without its arguments' parsing
             }
-            if outcome.ended:
-                _add_ended(info, outcome)
+            if engine._ended:
+                _add_ended(info, engine._ended)
             received = observation.reinforcers
-            return bits.copy(), self._reward(received) if received else 0.0, False, False, info
-        ending = outcome.ending
+            return bits.__copy__(), self._reward(received) if received else 0.0, False, False, info
         final, reward = self._final(ending)
-        info = self._info(outcome, self._none_available.copy())
+        info = self._info(StepOutcome(record, engine._ended, ending), self._none_available.copy())
         self._end_episode()
         return final, reward, ending.reason == "completed", ending.reason == "max_steps", info
 
@@ -261,7 +262,7 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
         """The observation of ``percepts``: one bit per percept of the vocabulary (a copy of a cached array:
         Gymnasium's checker wants new data at every call, which the agent may keep)."""
         bits = self._observations.get(percepts)
-        return (bits if bits is not None else self._new_observation(percepts)).copy()
+        return (bits if bits is not None else self._new_observation(percepts)).__copy__()
 
     def _new_observation(self, percepts: frozenset[Predicate]) -> NDArray[np.int8]:
         bits = np.zeros(len(self.percepts), dtype=np.int8)
@@ -274,7 +275,7 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
         cached = self._masks.get(available)
         if cached is None:
             cached = self._new_mask(available)
-        return cached[0].copy(), cached[1]
+        return cached[0].__copy__(), cached[1]
 
     def _new_mask(self, available: tuple[Predicate, ...]) -> tuple[NDArray[np.int8], frozenset[int]]:
         offered = frozenset(self.actions.index(action) for action in available)
@@ -294,7 +295,7 @@ class ProtocolEnv(gymnasium.Env[np.ndarray, np.int64]):
             "action_mask": mask,
         }
         if outcome is not None and outcome.ended:
-            _add_ended(info, outcome)
+            _add_ended(info, outcome.ended)
         return info
 
     def _final(self, ending: RunEnding) -> tuple[NDArray[np.int8], float]:
