@@ -6,6 +6,7 @@
     python benchmarks/run_rate.py --subject predictors --set "subject.predictors=[...]"
     python benchmarks/run_rate.py --versus random          # the learner beside the random subject, interleaved
     python benchmarks/run_rate.py --subject skinnerbot --long 5000   # µs a step along a long run (issue 14)
+    python benchmarks/run_rate.py --seeds 3 --repeat 5 --write docs/model.md   # its report into the doc's Speed
 
 The protocol is loaded once; each seed's whole run is timed ``--repeat`` times with the trace off
 and on in turn, and its fastest time of each kept (the least disturbed by other work on a shared
@@ -36,11 +37,16 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import platform
 import statistics
+import sys
 import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+
+from measured_block import write_or_check
 
 from skinnerlab.engine import Engine, NullSink
 from skinnerlab.protocol import LoadedProtocol, load_protocol
@@ -196,6 +202,9 @@ def main() -> None:
     parser.add_argument("--versus", metavar="KIND", help="time the skinnerbot beside this subject, in turn")
     parser.add_argument("--long", metavar="TRIALS", type=int, help="µs a step along a run of this many final trials")
     parser.add_argument("--parts", action="store_true", help="µs a step in each main part of the learner's step")
+    parser.add_argument(
+        "--write", metavar="DOC", help="write the report between DOC's measured markers (docs/model.md, Speed)"
+    )
     args = parser.parse_args()
     compiled = ", ".join(compiled_modules()) or "none"
     print(f"compiled modules of the learner: {compiled}{' (table passes in Python)' if not tables.COMPILED else ''}")
@@ -213,20 +222,32 @@ def main() -> None:
         overrides.insert(0, f"subject={{kind: {args.subject}}}")
     loaded = load_protocol(args.protocol, overrides)
     fastest, ratios = seconds_per_step(loaded, args.seeds, args.repeat, args.max_steps)
+    lines = []
     for trace in (False, True):
         step = statistics.median(fastest[trace])
-        print(
+        lines.append(
             f"{args.protocol} · {args.subject} · trace {'on ' if trace else 'off'}: "
-            f"{1 / step:,.0f} steps/s ({step * 1e6:.0f} µs a step; median of {args.seeds} seeds, "
+            f"{1 / step:,.0f} steps/s ({step * 1e6:.1f} µs a step; median of {args.seeds} seeds, "
             f"fastest of {args.repeat} runs each)"
         )
     extra = statistics.median(ratios) - 1
-    print(
-        f"trace on costs +{extra:.1%} over trace off (median of {len(ratios)} pairs of runs, one of each back to back;"
-        " issue 14's goal: at most 15%, skinnerbot)"
+    share = statistics.median(1 / ratio for ratio in ratios)
+    lines.append(
+        f"trace on costs +{extra:.1%} over trace off, trace on {share:.2f}x its steps/s (median of {len(ratios)}"
+        " pairs of runs, one of each back to back)"
     )
     seconds, steps = whole_run(args.protocol, overrides, args.max_steps)
-    print(f"one whole run from the file (seed 0, loading included, trace off): {seconds:.2f} s for {steps:,} steps")
+    lines.append(
+        f"one whole run from the file (seed 0, loading included, trace off): {seconds:.2f} s for {steps:,} steps"
+    )
+    print("\n".join(lines))
+    if args.write:
+        command = " ".join(["python benchmarks/run_rate.py", *sys.argv[1:]])
+        machine = f"{os.cpu_count()} CPUs, {platform.python_implementation()} {platform.python_version()}"
+        report = "\n".join(f"    {line}" for line in lines)
+        where = f"on the machine that last wrote this ({machine}; seconds on a shared machine vary)"
+        text = f"`{command}`, {where}:\n\n{report}\n"
+        write_or_check(Path(args.write), text, check=False)
 
 
 if __name__ == "__main__":

@@ -1,14 +1,17 @@
 """skinnerlab.trace.layout: whatever the sizes of the messages, mcap's own reader reads back every
-one, with its chunk's CRC, its index and the file's statistics."""
+one, with its chunk's CRC, its index and the file's statistics; its packing and CRCs are MCAP's."""
 
 from __future__ import annotations
 
 import io
+import struct
+import zlib
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
 
+from skinnerlab.trace import layout
 from skinnerlab.trace.layout import SplitWriter
 
 #: (a step's channel or an event's, the message's size): sizes up to past a chunk buffer's first
@@ -51,3 +54,29 @@ def test_every_message_is_read_back_by_mcap_in_its_chunk(messages: list[tuple[bo
     step = next(channel.id for channel in summary.channels.values() if channel.topic == "/step")
     for index in summary.chunk_indexes:  # each chunk holds one stream: steps, or events
         assert set(index.message_index_offsets) == {step} or step not in index.message_index_offsets
+
+
+FIELDS = st.tuples(
+    st.integers(0, 255),
+    st.integers(0, 2**64 - 1),
+    st.integers(0, 2**16 - 1),
+    st.integers(0, 2**32 - 1),
+    st.integers(0, 2**64 - 1),
+    st.integers(0, 2**64 - 1),
+)
+
+
+@given(FIELDS)
+def test_a_message_head_and_index_are_mcaps_layout(fields: tuple[int, ...]) -> None:
+    """A message's head and a message index, as MCAP lays them out: little-endian, no padding."""
+    assert layout._MESSAGE_HEAD.pack(*fields) == struct.pack("<BQHIQQ", *fields)
+    entries = list(fields)
+    assert layout._message_index(7, entries) == struct.pack(
+        f"<BQHI{len(entries)}Q", 0x07, 6 + 8 * len(entries), 7, 8 * len(entries), *entries
+    )
+
+
+@given(st.binary(max_size=5000), st.integers(0, 2**32 - 1))
+def test_the_crcs_are_zlibs(data: bytes, start: int) -> None:
+    """zlib-ng's CRC-32, which the writer uses, gives zlib's values, from any running value."""
+    assert layout.crc32(data, start) == zlib.crc32(data, start)
