@@ -1,17 +1,20 @@
-"""The compiled core: the learner's table passes in C, and the learner's modules through mypyc.
+"""The compiled core: the learner's table passes and the trace's chunk streams in C, and the learner's
+modules through mypyc.
 
-Everything else about the package is in pyproject.toml. Both parts are optional, and the Python
+Everything else about the package is in pyproject.toml. Every part is optional, and the Python
 runs with the same results bit for bit where they are not built (docs/model.md, "Speed"):
 
 - ``skinnerlab/subjects/skinnerbot/_tables.c``, one C extension: the table passes, which
   ``tables.py`` picks over its Python twins when it was built;
+- ``skinnerlab/trace/_stream.c``, another: the trace's chunk streams, which ``trace/layout.py``
+  picks over its Python twin when it was built;
 - the learner's other modules (``subjects/skinnerbot/*.py``), compiled by mypyc (mypy's compiler of
   type-annotated Python to C extensions), which Python imports in place of the ``.py`` files beside
   them. They are built all or none: if one fails, none is kept. An editable install
   (``pip install -e``) leaves them out, so that an edit to a ``.py`` file takes effect.
 
 Where no C compiler is found, or a build fails, ``pip install`` goes on with the Python.
-``SKINNERLAB_BUILD_PURE=1`` skips both on purpose.
+``SKINNERLAB_BUILD_PURE=1`` skips them all on purpose.
 """
 
 from __future__ import annotations
@@ -100,5 +103,6 @@ class BuildCompiledCore(build_ext):
 
 
 TABLES = Extension("skinnerlab.subjects.skinnerbot._tables", [str(LEARNER / "_tables.c")], optional=True)
+STREAM = Extension("skinnerlab.trace._stream", [str(Path("skinnerlab", "trace", "_stream.c"))], optional=True)
 pure = os.environ.get("SKINNERLAB_BUILD_PURE", "") not in ("", "0")
-setup(ext_modules=[] if pure else [TABLES], cmdclass={"build_ext": BuildCompiledCore})
+setup(ext_modules=[] if pure else [TABLES, STREAM], cmdclass={"build_ext": BuildCompiledCore})

@@ -61,8 +61,8 @@ def test_wheel_contains_the_grammar(wheel: Path) -> None:
 @pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler here")
 def test_wheel_carries_the_compiled_core_where_a_compiler_is(wheel: Path) -> None:
     """setup.py's optional extensions, built wherever the machine can (the Python runs elsewhere): the
-    table passes, and each learner module compiled by mypyc with their shared library, beside the
-    ``.py`` files, which the wheel keeps."""
+    table passes, the trace's chunk streams, and each learner module compiled by mypyc with their
+    shared library, beside the ``.py`` files, which the wheel keeps."""
     with zipfile.ZipFile(wheel) as archive:
         names = archive.namelist()
     learner = REPO / "skinnerlab" / "subjects" / "skinnerbot"
@@ -72,7 +72,8 @@ def test_wheel_carries_the_compiled_core_where_a_compiler_is(wheel: Path) -> Non
         for path in learner.glob("*.py")
         if path.name not in ("__init__.py", "tables.py")
     }
-    assert compiled == {*expected, "skinnerlab/subjects/skinnerbot/_tables", "skinnerlab_learner__mypyc"}
+    core = {"skinnerlab/subjects/skinnerbot/_tables", "skinnerlab/trace/_stream", "skinnerlab_learner__mypyc"}
+    assert compiled == {*expected, *core}
     assert {f"skinnerlab/subjects/skinnerbot/{path.name}" for path in learner.glob("*.py")} <= set(names)
 
 

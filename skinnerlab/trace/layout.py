@@ -17,6 +17,8 @@ killed run loses the same stretch of steps and events: those of the two chunks b
 from __future__ import annotations
 
 import functools
+import importlib
+import os
 import struct
 import threading
 from collections import defaultdict
@@ -44,7 +46,7 @@ from mcap.records import (
 )
 from zlib_ng.zlib_ng import crc32  # zlib's CRC-32, a tenth of its time (SIMD): the trace's CRCs
 
-__all__ = ["MAGIC", "SEQUENCE_MODULUS", "SplitWriter"]
+__all__ = ["COMPILED", "MAGIC", "SEQUENCE_MODULUS", "STREAM", "SplitWriter"]
 
 MAGIC = b"\x89MCAP0\r\n"
 """The eight bytes every MCAP file starts (and, when finished, ends) with."""
@@ -115,35 +117,78 @@ def _message_index(channel_id: int, entries: list[int]) -> bytes:
     return struct.pack(f"<BQHI{len(entries)}Q", _MESSAGE_INDEX, 2 + 4 + size, channel_id, size, *entries)
 
 
-class _ChunkBuilder:
-    """The messages of one chunk in progress, with their per-channel message indexes.
+class _Stream:
+    """The messages of one chunk stream in progress (the Python twin of ``_stream.Stream``, the C
+    one that runs where it was built; the same bytes, state and errors).
 
     Its messages are packed into one buffer kept from chunk to chunk (``records``, of which the
     first ``size`` bytes are this chunk's): a buffer grown anew for each chunk was fresh memory
-    again and again, a page fault for each 4 KiB (a few µs each in a virtual machine).
-    :meth:`SplitWriter.add_message` packs into it in place (the trace's hot path, one message a
-    record: a method call here would cost a frame each); a finished chunk's figures go into the
-    file's statistics when it is written, not message by message.
+    again and again, a page fault for each 4 KiB (a few µs each in a virtual machine). :meth:`add`
+    packs a message's record in place, as ``mcap.records.Message.write`` lays it out field by
+    field, and notes its log time and offset in its channel's index and the chunk's span; a
+    finished chunk's figures go into the file's statistics when it is written, not message by
+    message.
     """
 
-    __slots__ = ("end_time", "indexes", "records", "size", "start_time")
+    __slots__ = ("end_time", "indexes", "limit", "records", "size", "start_time")
 
-    def __init__(self, first_size: int) -> None:
+    def __init__(self, first_size: int, limit: int) -> None:
         self.records = bytearray(first_size)
+        self.limit = limit  # add() says the chunk is full past this many bytes
         self.reset()
 
     def reset(self) -> None:
         """Empty, for the next chunk (the buffer is kept)."""
         self.size = 0  # bytes of messages: none but for an empty chunk
         self.indexes: dict[int, list[int]] = {}  # per channel: each message's log time and offset, flat
-        self.start_time = _NO_TIME  # so that the first message's time is less
+        self.start_time = _EMPTY  # so that the first message's time is less, or the same
         self.end_time = 0
 
-    def room(self, end: int) -> bytearray:
-        """The buffer, grown (to twice its size, at least) so that it holds ``end`` bytes."""
+    def add(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> bool:
+        """Pack one message (``struct.error`` for a value out of its field's range, before anything
+        changes but the buffer's room); whether the chunk is now full."""
+        start = self.size
+        length = len(data)
+        head = start + _HEAD
+        end = head + length
         records = self.records
-        records.extend(bytes(max(end - len(records), len(records))))
-        return records
+        if end > len(records):  # grown to twice its size, at least
+            records.extend(bytes(max(end - len(records), len(records))))
+        _pack_head(records, start, _MESSAGE, _MESSAGE_FIELDS + length, channel_id, sequence, log_time, publish_time)
+        records[head:end] = data
+        # the chunk's span: comparisons, not min() and max(), which cost a builtin call each
+        if log_time < self.start_time:
+            self.start_time = log_time
+        if log_time > self.end_time:
+            self.end_time = log_time
+        index = self.indexes.get(channel_id)
+        if index is None:
+            index = self.indexes[channel_id] = []
+        index += (log_time, start)
+        self.size = end
+        return end > self.limit
+
+
+_EMPTY = 2**64 - 1
+"""An empty chunk's start time: the latest a log time can be (64 bits), so that any message's is no later."""
+
+
+def _compiled_stream() -> type[_Stream] | None:
+    """The C stream, unless it was not built or ``SKINNERLAB_PURE_PYTHON`` asks for the Python."""
+    if os.environ.get("SKINNERLAB_PURE_PYTHON", "") not in ("", "0"):
+        return None
+    try:
+        module = importlib.import_module("skinnerlab.trace._stream")
+    except ImportError:
+        return None
+    stream: type[_Stream] = module.Stream
+    return stream
+
+
+#: The stream class in use: the C one where it was built, else the Python twin.
+STREAM: type[_Stream] = _compiled_stream() or _Stream
+#: Whether the C stream is in use.
+COMPILED = STREAM is not _Stream
 
 
 _NO_TIME = 2**64
@@ -177,8 +222,8 @@ class SplitWriter:
         self._channels: list[bytes] = []
         self._bulk_channels: set[int] = set()
         self._appenders: dict[int, Callable[[int, bytes, int, int], None]] = {}
-        self._bulk = _ChunkBuilder(min(chunk_size, 16 * 1024 * 1024) + _ROOM)
-        self._events = _ChunkBuilder(_ROOM)
+        self._bulk = STREAM(min(chunk_size, 16 * 1024 * 1024) + _ROOM, chunk_size)
+        self._events = STREAM(_ROOM, chunk_size)
         self._chunk_indexes: list[ChunkIndex] = []
         self._attachment_indexes: list[AttachmentIndex] = []
         self._metadata_indexes: list[MetadataIndex] = []
@@ -253,33 +298,13 @@ class SplitWriter:
     def appender(self, channel_id: int) -> Callable[[int, bytes, int, int], None]:
         """The function that appends a message on a registered channel to its stream's chunk (its log
         time, data, publish time and sequence), finishing chunks that are full: the trace writer
-        calls it once a record, the hot path. The record's bytes are packed at once, as
-        ``mcap.records.Message.write`` lays them out field by field, and its offset noted in its
-        channel's index. What it reads is bound once (a closure's cells cost less than attributes)."""
+        calls it once a record, the hot path, and the stream's ``add`` packs the message."""
         chunk = self._bulk if channel_id in self._bulk_channels else self._events
         finish = self._finish_chunks if chunk is self._bulk else self._finish_events
-        chunk_size = self._chunk_size
+        add = chunk.add
 
         def append(log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
-            # the chunk's span: comparisons, not min() and max(), which cost a builtin call each
-            if log_time < chunk.start_time:
-                chunk.start_time = log_time
-            if log_time > chunk.end_time:
-                chunk.end_time = log_time
-            start = chunk.size
-            index = chunk.indexes.get(channel_id)
-            if index is None:
-                index = chunk.indexes[channel_id] = []
-            index += (log_time, start)
-            length = len(data)
-            head = start + _HEAD
-            end = chunk.size = head + length
-            records = chunk.records
-            if end > len(records):
-                records = chunk.room(end)
-            _pack_head(records, start, _MESSAGE, _MESSAGE_FIELDS + length, channel_id, sequence, log_time, publish_time)
-            records[head:end] = data
-            if end > chunk_size:
+            if add(channel_id, log_time, data, publish_time, sequence):
                 finish()
 
         return append
@@ -300,7 +325,7 @@ class SplitWriter:
         self._events.reset()
         self._bulk.reset()
 
-    def _finish_chunk(self, builder: _ChunkBuilder) -> None:
+    def _finish_chunk(self, builder: _Stream) -> None:
         """Compress and write a chunk and its message indexes in one write; index it."""
         if builder.size == 0:
             return
