@@ -52,6 +52,7 @@ from skinnerlab.engine import Engine, NullSink
 from skinnerlab.protocol import LoadedProtocol, load_protocol
 from skinnerlab.run import run_protocol
 from skinnerlab.subjects.skinnerbot import compiled_modules, tables
+from skinnerlab.trace import layout
 
 
 def seconds_per_step(
@@ -207,7 +208,11 @@ def main() -> None:
     )
     args = parser.parse_args()
     compiled = ", ".join(compiled_modules()) or "none"
-    print(f"compiled modules of the learner: {compiled}{' (table passes in Python)' if not tables.COMPILED else ''}")
+    stream = "C" if layout.COMPILED else "Python"
+    print(
+        f"compiled modules of the learner: {compiled}{' (table passes in Python)' if not tables.COMPILED else ''};"
+        f" the trace's chunk streams: {stream}"
+    )
     if args.parts:
         parts(args.protocol, list(args.overrides), args.seeds, args.max_steps)
         return
