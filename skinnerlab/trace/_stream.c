@@ -100,11 +100,17 @@ Stream_reset(Stream *self, PyObject *Py_UNUSED(ignored))
 static int
 field(PyObject *number, int bits, unsigned long long *value)
 {
-    if (!PyLong_Check(number)) {
-        PyErr_SetString(struct_error, "required argument is not an integer");
+    /* an int, or anything with __index__ (a NumPy integer), as struct takes it */
+    PyObject *integer = PyNumber_Index(number);
+    if (integer == NULL) {
+        if (PyErr_ExceptionMatches(PyExc_TypeError)) {
+            PyErr_Clear();
+            PyErr_SetString(struct_error, "required argument is not an integer");
+        }
         return -1;
     }
-    unsigned long long v = PyLong_AsUnsignedLongLong(number);
+    unsigned long long v = PyLong_AsUnsignedLongLong(integer);
+    Py_DECREF(integer);
     if (v == (unsigned long long)-1 && PyErr_Occurred()) {
         if (!PyErr_ExceptionMatches(PyExc_OverflowError))
             return -1;

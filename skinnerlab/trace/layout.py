@@ -170,7 +170,8 @@ class _Stream:
 
 
 _EMPTY = 2**64 - 1
-"""An empty chunk's start time: the latest a log time can be (64 bits), so that any message's is no later."""
+"""The start time of an empty chunk, and of the file before its first chunk: the latest a log time
+can be (64 bits), so that any message's is no later."""
 
 
 def _compiled_stream() -> type[_Stream] | None:
@@ -190,9 +191,6 @@ STREAM: type[_Stream] = _compiled_stream() or _Stream
 #: Whether the C stream is in use.
 COMPILED = STREAM is not _Stream
 
-
-_NO_TIME = 2**64
-"""An empty chunk's start time: later than any message's (a log time is 64 bits)."""
 
 _HEAD = _MESSAGE_HEAD.size
 _pack_head = _MESSAGE_HEAD.pack_into
@@ -229,7 +227,7 @@ class SplitWriter:
         self._metadata_indexes: list[MetadataIndex] = []
         self._counts: defaultdict[int, int] = defaultdict(int)
         self._messages = 0
-        self._start_time = _NO_TIME  # the file's span, widened by each chunk written
+        self._start_time = _EMPTY  # the file's span, widened by each chunk written
         self._end_time = 0
         self._chunks = 0
 

@@ -69,3 +69,26 @@ def test_a_value_out_of_range_is_a_struct_error(
 
 def test_the_c_stream_is_what_the_writer_uses_where_it_is_built() -> None:
     assert layout.STREAM is compiled.Stream and layout.COMPILED
+
+
+class Index:
+    """An integer by ``__index__`` alone, as a NumPy integer is."""
+
+    def __init__(self, value: int) -> None:
+        self.value = value
+
+    def __index__(self) -> int:
+        return self.value
+
+
+@pytest.mark.parametrize("kind", ["c", "python"])
+def test_fields_are_taken_by_index_as_struct_takes_them(kind: str) -> None:
+    """The channel, publish time and sequence as struct takes them (the log time, compared for the
+    chunk's span, is an int); a value that is no integer is struct's error in both."""
+    stream = compiled.Stream(64, 1_000) if kind == "c" else layout._Stream(64, 1_000)
+    plain = compiled.Stream(64, 1_000)
+    stream.add(Index(3), 7, b"{}", Index(8), Index(9))
+    plain.add(3, 7, b"{}", 8, 9)
+    assert bytes(stream.records[: stream.size]) == bytes(plain.records[: plain.size])
+    with pytest.raises(struct.error):
+        stream.add(3, "7", b"{}", 8, 9)  # type: ignore[arg-type]
